@@ -1,0 +1,38 @@
+"""Forced motion against the real DualSPHysics run cylinder_entry_2d (mvrect, vz = -5 m/s, 0.04 s).
+
+The moving cylinder's particles in each real ``data/Part_NNNN.bi4`` (float32 positions) must equal
+the GenCase positions (``Case.bi4``, double) moved by our motion up to that PART's time.
+"""
+import numpy as np
+import pytest
+
+from dsph.bi4 import read_bi4
+from solver.motion import MotionSystem, move_particles
+
+
+def moving_block(path, first, count, pos_name):
+    part = read_bi4(path).items[0]
+    idp = part.array("Idp")
+    sel = (idp >= first) & (idp < first + count)
+    return part.get("TimeStep", default=0.0), part.array(pos_name)[sel][np.argsort(idp[sel])]
+
+
+@pytest.mark.parametrize("cpart", [1, 2, 3, 4])
+def test_cylinder_entry_positions_match_real_parts(fixtures_dir, cpart):
+    case = fixtures_dir / "gencase" / "cylinder_entry_2d"
+    data = fixtures_dir / "solver" / "cylinder_entry_2d" / "data"
+    ms = MotionSystem.from_case_file(case / "Case.xml")
+    assert ms.mkbounds == [10]
+    _, pos = moving_block(case / "Case.bi4", 615, 349, "Posd")
+    tpart, real = moving_block(data / f"Part_{cpart:04d}.bi4", 615, 349, "Pos")
+    t, nsteps = 0.0, 150
+    for dt in np.full(nsteps, tpart / nsteps):
+        for st in ms.step(t, dt):
+            assert st.mk == 10 and st.linear
+            pos, vel = move_particles(st, pos, dt, True)
+        t += dt
+    # float32 rounding of our double positions must give the solver's stored values
+    np.testing.assert_array_equal(pos.astype(np.float32), real)
+    # the motion stops at duration 0.04 (float32) inside the last PART's final step
+    expected_vz = -5.0 if tpart < np.float32(0.04) else -5.0 * (np.float32(0.04) - (t - dt)) / dt
+    np.testing.assert_allclose(vel[0], [0, 0, expected_vz], rtol=1e-6)
