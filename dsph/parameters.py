@@ -18,6 +18,7 @@ from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
+from dsph.constants import DOMAIN_BORDER_H
 from dsph.errors import DsphError
 
 Value = int | float | str
@@ -524,8 +525,8 @@ class SimulationDomain:
         component follows its rule: fixed value; ``± v``; ``± p/100 * (border size)``
         (checked against the fixtures' ``MapRealPos(final)``).
         """
-        lo = np.asarray(pmin, dtype=float) - 0.05 * h
-        hi = np.asarray(pmax, dtype=float) + 0.05 * h
+        lo = np.asarray(pmin, dtype=float) - DOMAIN_BORDER_H * h
+        hi = np.asarray(pmax, dtype=float) + DOMAIN_BORDER_H * h
         size = hi - lo
         out_lo, out_hi = lo.copy(), hi.copy()
         for i in range(3):
