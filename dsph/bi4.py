@@ -84,7 +84,7 @@ class Value:
     value: Any
 
 
-@dataclass
+@dataclass(eq=False)
 class Array:
     """One typed array: numpy array (``(count, 3)`` for ``*3`` types) or list of ``str`` (text)."""
 
@@ -92,6 +92,15 @@ class Array:
     type: int
     data: np.ndarray | list[str]
     hide: bool = False
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Array):
+            return NotImplemented
+        if (self.name, self.type, self.hide) != (other.name, other.type, other.hide):
+            return False
+        if self.type == TYPE_TEXT:
+            return list(self.data) == list(other.data)
+        return np.array_equal(self.data, other.data)
 
     @property
     def count(self) -> int:
@@ -422,7 +431,8 @@ def _array_chunks(a: Array, si64: bool) -> list[bytes | memoryview]:
     if a.type == TYPE_TEXT:
         data: bytes | memoryview = b"".join(_str(s) for s in a.data)
     else:
-        data = memoryview(_normalise_array(a.type, a.data)).cast("B")
+        # A flat byte view: no copy of the particle data (also fine for empty arrays).
+        data = memoryview(_normalise_array(a.type, a.data).reshape(-1).view(np.uint8))
     sizes = struct.pack("<QQ" if si64 else "<II", a.count, len(data))
     definition = _str(_KEY_ARRAY) + _str(a.name) + struct.pack("<ii", int(a.hide), a.type) + sizes
     return [struct.pack("<I", len(definition)) + definition, data]
