@@ -701,8 +701,10 @@ class MotionSystem:
 
     @classmethod
     def from_case(cls, case) -> "MotionSystem":
-        """Build from a :class:`dsph.casexml.CaseXml` (uses its parsed XML root and file path)."""
-        return cls.from_case_root(case.root, case.path)
+        """Build from a :class:`dsph.casexml.CaseXml` (its ``motion`` element and moving blocks)."""
+        file = case.file or "Case.xml"
+        moving = [(b.mktype, b.refmotion) for b in case.blocks_of("moving")]
+        return cls.from_xml(case.motion, moving, case.constants.data2d, file)
 
     # -- stepping ----------------------------------------------------------------------------
     @property

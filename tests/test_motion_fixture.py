@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from dsph.bi4 import read_bi4
+from dsph.casexml import read_casexml
 from solver.motion import MotionSystem, move_particles
 
 
@@ -21,7 +22,7 @@ def moving_block(path, first, count, pos_name):
 def test_cylinder_entry_positions_match_real_parts(fixtures_dir, cpart):
     case = fixtures_dir / "gencase" / "cylinder_entry_2d"
     data = fixtures_dir / "solver" / "cylinder_entry_2d" / "data"
-    ms = MotionSystem.from_case_file(case / "Case.xml")
+    ms = MotionSystem.from_case(read_casexml(case / "Case.xml"))
     assert ms.mkbounds == [10]
     _, pos = moving_block(case / "Case.bi4", 615, 349, "Posd")
     tpart, real = moving_block(data / f"Part_{cpart:04d}.bi4", 615, 349, "Pos")
@@ -36,3 +37,12 @@ def test_cylinder_entry_positions_match_real_parts(fixtures_dir, cpart):
     # the motion stops at duration 0.04 (float32) inside the last PART's final step
     expected_vz = -5.0 if tpart < np.float32(0.04) else -5.0 * (np.float32(0.04) - (t - dt)) / dt
     np.testing.assert_allclose(vel[0], [0, 0, expected_vz], rtol=1e-6)
+
+
+def test_from_case_file_reads_the_same_motion(fixtures_dir):
+    path = fixtures_dir / "gencase" / "cylinder_entry_2d" / "Case.xml"
+    a = MotionSystem.from_case_file(path).step(0.0, 0.01)
+    b = MotionSystem.from_case(read_casexml(path)).step(0.0, 0.01)
+    assert len(a) == len(b) == 1
+    np.testing.assert_array_equal(a[0].displacement, [0, 0, -0.05])
+    np.testing.assert_array_equal(a[0].displacement, b[0].displacement)
