@@ -169,8 +169,12 @@ class Constants:
 
     @property
     def cs0(self) -> float:
-        r"""Solver's speed of sound :math:`c_{s0}=\sqrt{\gamma B/\rho_0}` (solver-numerics §1.2)."""
-        return float(np.sqrt(self.gamma * self.b / self.rhop0))
+        r"""Solver's speed of sound :math:`c_{s0}=\sqrt{\gamma B/\rho_0}` (solver-numerics §1.2).
+
+        Evaluated in double from the float32 values the solver keeps (``Cs0`` of Run.out).
+        """
+        gamma, b, rhop0 = (float(np.float32(v)) for v in (self.gamma, self.b, self.rhop0))
+        return float(np.sqrt(gamma * b / rhop0))
 
     @property
     def kernel_size(self) -> float:

@@ -550,7 +550,8 @@ def _f32(v: float) -> str:
 
 
 def _f64(v: float) -> str:
-    return f"{float(v):.15g}"
+    """A double as DualSPHysics prints it (fun::RealStr: 16 significant digits)."""
+    return f"{float(v):.16g}"
 
 
 def format_runout(resolved: Mapping[str, Value], floating_count: int = 0) -> list[str]:
