@@ -70,38 +70,48 @@ def pressure(rhop: np.ndarray, b: float, rhop0: float, gamma: float) -> np.ndarr
     return (float(b) * (r ** float(gamma) - 1.0)).astype(np.float32)
 
 
-def particle_columns(part, keys: list[str]) -> dict[str, np.ndarray]:
-    """The arrays of the variables ``keys`` for all particles of ``part`` (a :class:`PartData`)."""
+def particle_columns(part, ptype: np.ndarray, mk: np.ndarray | None, keep: np.ndarray,
+                     keys: list[str]) -> dict[str, np.ndarray]:
+    """The arrays of the variables ``keys`` for the particles ``keep`` of ``part``.
+
+    Parameters
+    ----------
+    part : a :class:`dsph.files.PartData` (its header gives B, rhop0, gamma and the masses).
+    ptype, mk : type code and mk of every particle of the part (mk may be None if not asked).
+    keep : boolean selection.
+    keys : variable keys of :data:`VARIABLES`, in output order.
+    """
     out: dict[str, np.ndarray] = {}
-    vel = np.asarray(part.vel, dtype=np.float32)
+    vel = np.asarray(part.vel, dtype=np.float32)[keep]
+    rhop = np.asarray(part.rhop, dtype=np.float32)[keep]
+    head = part.head
     for k in keys:
         if k == "idp":
-            out[k] = np.asarray(part.idp, dtype=np.uint32)
+            out[k] = np.asarray(part.idp, dtype=np.uint32)[keep]
         elif k == "vel":
             out[k] = vel
         elif k.startswith("vel."):
             out[k] = (np.sqrt(np.einsum("ij,ij->i", vel, vel)) if k == "vel.m"
                       else vel[:, "xyz".index(k[-1])])
         elif k == "rhop":
-            out[k] = np.asarray(part.rhop, dtype=np.float32)
+            out[k] = rhop
         elif k == "mass":
-            out[k] = part_mass(part)
+            out[k] = particle_mass(ptype[keep], head.massbound, head.massfluid)
         elif k == "vol":
-            out[k] = (part_mass(part) / np.asarray(part.rhop, dtype=np.float32)).astype(np.float32)
+            out[k] = particle_mass(ptype[keep], head.massbound, head.massfluid) / rhop
         elif k == "press":
-            out[k] = pressure(part.rhop, part.b, part.rhop0, part.gamma)
+            out[k] = pressure(rhop, head.b, head.rhop0, head.gamma)
         elif k == "type":
-            out[k] = np.asarray(part.type, dtype=np.uint8)
+            out[k] = ptype[keep].astype(np.uint8)
         elif k == "mk":
-            out[k] = np.asarray(part.mk, dtype=np.uint16)
+            out[k] = mk[keep].astype(np.uint16)
     return out
 
 
-def part_mass(part) -> np.ndarray:
-    """Particle mass: MassFluid for fluid, MassBound for the other types (float32).
+def particle_mass(ptype: np.ndarray, massbound: float, massfluid: float) -> np.ndarray:
+    """Particle mass: MassFluid for fluid (type 3), MassBound for the other types (float32).
 
     Floating particles carry the body's ``masspart``, which GenCase sets to MassBound unless
     the case asks otherwise (fixtures: 0.1 kg/m for the floating cylinder).
     """
-    return np.where(np.asarray(part.type) == 3, np.float32(part.massfluid),
-                    np.float32(part.massbound)).astype(np.float32)
+    return np.where(ptype == 3, np.float32(massfluid), np.float32(massbound)).astype(np.float32)

@@ -1,0 +1,180 @@
+"""``partvtk``: Part files to VTK / CSV, with DualSPHysics PartVTK's command line (spec §4.3).
+
+Example::
+
+    partvtk -dirdata Case_out/data -savevtk out/PartFluid -onlytype:-all,+fluid
+
+Filters (``-only*``) and ``-vars`` apply to the output option before them, as in PartVTK
+(a filter before any output is refused with PartVTK's message).
+"""
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numba
+import numpy as np
+
+from dsph.errors import DsphError, cli_entry
+from dsph.files import PartData, read_part
+from partvtk import csvout, vtkout
+from partvtk.args import Option, OptionReader
+from partvtk.dataset import DataSource
+from partvtk.selection import ParticleFilter
+from partvtk.variables import DEFAULT_VARS, VARIABLES, parse_vars, particle_columns
+
+PROG = "partvtk"
+# Output option -> file extension of its per-part files (None: one file for all parts).
+_OUTPUTS = {"savevtk": ".vtk", "savevtp": ".vtp", "savecsv": ".csv", "saveascii": ".asc",
+            "savestatscsv": None}
+
+USAGE = """usage: partvtk -dirdata <dir> | -filedata <file.bi4> [-first:n] [-last:n] [-files:list]
+               [-threads:n] [-csvsep:0|1] [-createdirs:0|1]
+               -savevtk|-savevtp|-savecsv|-saveascii|-savestatscsv <base>
+                   [-onlytype:list] [-onlymk:list] [-onlyid:list] [-onlypos:x0:y0:z0:x1:y1:z1]
+                   [-onlyvel:vmin:vmax] [-vars:list] ...
+vars: idp, vel, vel.x, vel.y, vel.z, vel.m, rhop, mass, vol, press, type, mk (default idp,vel,rhop,press,type)
+"""
+
+
+@dataclass
+class Output:
+    """One output option with the filters and variables that follow it."""
+
+    kind: str
+    base: Path
+    filter: ParticleFilter = field(default_factory=ParticleFilter)
+    vars: list[str] = field(default_factory=lambda: list(DEFAULT_VARS))
+    stats: csvout.StatsCsv | None = None
+    pvd: list[tuple[float, str]] = field(default_factory=list)
+
+    def file(self, cpart: int) -> Path:
+        return self.base.with_name(f"{self.base.name}_{cpart:04d}{_OUTPUTS[self.kind]}")
+
+
+@dataclass
+class Config:
+    source: DataSource = field(default_factory=DataSource)
+    outputs: list[Output] = field(default_factory=list)
+    sep: str = ";"
+    createdirs: bool = True
+
+
+def _base(path: str) -> Path:
+    """Output base name: a trailing .vtk/.vtp/.csv/.asc is dropped (``X.csv`` -> ``X_0000.csv``)."""
+    p = Path(path)
+    return p.with_suffix("") if p.suffix.lower() in (".vtk", ".vtp", ".csv", ".asc") else p
+
+
+def parse_args(argv: list[str]) -> Config:
+    """The configuration of one run from PartVTK options."""
+    cfg = Config()
+    reader = OptionReader(argv)
+    for opt in reader:
+        if cfg.source.parse(opt, reader):
+            if opt.name == "filexml":
+                print("WARNING: -filexml option is ignored by current PartVTK tool")
+        elif opt.name in _OUTPUTS:
+            cfg.outputs.append(Output(opt.name, _base(reader.path(opt))))
+        elif opt.name.startswith("only") or opt.name == "vars":
+            _parse_output_option(cfg, opt)
+        elif opt.name == "threads":
+            n = int(opt.number(0, int))
+            if n > 0:
+                numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
+        elif opt.name == "csvsep":
+            cfg.sep = "," if opt.flag() else ";"
+        elif opt.name == "createdirs":
+            cfg.createdirs = opt.flag()
+        else:
+            raise opt.fail("see partvtk -h")
+    if not cfg.outputs:
+        raise DsphError("no output: give -savevtk, -savevtp, -savecsv, -saveascii or -savestatscsv")
+    return cfg
+
+
+def _parse_output_option(cfg: Config, opt: Option) -> None:
+    if not cfg.outputs:
+        raise opt.fail("filters and -vars must follow the -savevtk/-savecsv option they apply to")
+    out = cfg.outputs[-1]
+    if opt.name == "vars":
+        out.vars = parse_vars(opt, out.vars)
+    elif not out.filter.parse(opt):
+        raise opt.fail("see partvtk -h")
+
+
+def _check(cfg: Config) -> None:
+    """Refuse impossible requests before any file is written."""
+    mk_types = cfg.source.mk_types()
+    for out in cfg.outputs:
+        needs_mk = "mk" in out.vars or out.filter.mks is not None
+        if needs_mk and not mk_types:
+            raise DsphError("Mk of the particles unknown: no Part_Head.ibi4 in the data folder and "
+                            "no -filexml", element=f"-{out.kind} {out.base}")
+        out.filter.check_mks(mk_types)
+
+
+def _write_part(cfg: Config, part: PartData, ptype: np.ndarray, mk: np.ndarray | None) -> None:
+    """Write every output of one part."""
+    for out in cfg.outputs:
+        keep = out.filter.mask(part.idp, ptype, mk, part.pos, part.vel)
+        cols = particle_columns(part, ptype, mk, keep, out.vars)
+        pos = part.pos[keep] if part.pos_double else part.pos[keep].astype(np.float32)
+        if out.kind in ("savevtk", "savevtp"):
+            arrays = {VARIABLES[k].label: v for k, v in cols.items()}
+            poly = vtkout.points_polydata(pos, arrays, scalars="Idp")
+            path = out.file(part.cpart)
+            (vtkout.write_legacy if out.kind == "savevtk" else vtkout.write_vtp)(path, poly)
+            out.pvd.append((part.time, path.name))
+            print(f"Save{'VTK' if out.kind == 'savevtk' else 'VTP'}> {path}  np:{len(pos)}")
+        elif out.kind == "savecsv":
+            csvout.write_particles_csv(out.file(part.cpart), part.time, pos, ptype[keep], cols, cfg.sep)
+            print(f"SaveCSV> {out.file(part.cpart)}  np:{len(pos)}")
+        elif out.kind == "saveascii":
+            csvout.write_particles_ascii(out.file(part.cpart), pos, cols)
+            print(f"SaveASCII> {out.file(part.cpart)}  np:{len(pos)}")
+        if out.stats is not None:
+            out.stats.add(part.cpart, part.time, pos, ptype[keep], cols)
+
+
+def run(cfg: Config) -> None:
+    """Process every selected part (files are written as each part is done)."""
+    parts = cfg.source.parts()
+    _check(cfg)
+    blocks = cfg.source.blocks()
+    for out in cfg.outputs:
+        if cfg.createdirs:
+            out.base.parent.mkdir(parents=True, exist_ok=True)
+        if out.kind == "savecsv":
+            out.stats = csvout.StatsCsv(out.base.with_name(out.base.name + "_stats.csv"), cfg.sep)
+        elif out.kind == "savestatscsv":
+            out.stats = csvout.StatsCsv(out.base.with_name(out.base.name + ".csv"), cfg.sep)
+        if out.filter.posmin is not None:
+            vtkout.write_legacy(out.base.with_name(out.base.name + "_OnlyPos.vtk"),
+                                vtkout.box_polydata(out.filter.posmin, out.filter.posmax))
+    for cpart, path in parts:
+        print(f"LoadData> {path}")
+        part = read_part(path, blocks)
+        ptype = part.ptype
+        mk = part.mk if blocks is not None else None
+        _write_part(cfg, part, ptype, mk)
+    for out in cfg.outputs:
+        if out.stats is not None:
+            out.stats.write()
+        if out.kind == "savevtp":
+            vtkout.write_pvd(out.base.with_name(out.base.name + ".pvd"), out.pvd)
+
+
+@cli_entry(PROG)
+def main(argv: list[str]) -> int:
+    """Entry point of ``partvtk`` (console script and ``python -m partvtk``)."""
+    if not argv or argv[0] in ("-h", "-help", "--help"):
+        print(USAGE, end="")
+        return 0 if argv else 1
+    run(parse_args(argv))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
