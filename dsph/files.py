@@ -107,11 +107,6 @@ class MkBlock:
     begin: int
     count: int
 
-    @property
-    def ptype(self) -> int:
-        """Type code of the block's particles (PTYPE_*)."""
-        return PTYPE_NAMES.index(self.kind.lower())
-
 
 def particle_types(idp: np.ndarray, nfixed: int, nmoving: int, nfloat: int, nfluid: int) -> np.ndarray:
     """Type code (PTYPE_*) of every particle from its Idp (spec §2.8).
@@ -125,17 +120,19 @@ def particle_types(idp: np.ndarray, nfixed: int, nmoving: int, nfloat: int, nflu
     return np.searchsorted(limits, idp, side="right").astype(np.uint8)
 
 
-def particle_type_mk(idp: np.ndarray, blocks: Sequence[MkBlock]) -> tuple[np.ndarray, np.ndarray]:
+def particle_type_mk(idp: np.ndarray, blocks: Sequence[Any]) -> tuple[np.ndarray, np.ndarray]:
     """Type code (uint8) and Mk (uint16) of every particle from its Idp and the block table.
 
     The block whose ``[begin, begin+count)`` holds the id gives both (spec §2.8, §3.4).
-    ``blocks`` may be in any order; ids outside every block raise :class:`DsphError`.
+    ``blocks``: objects with ``kind`` (fixed/moving/floating/fluid, any case), ``mk``, ``begin``
+    and ``count`` -- :class:`MkBlock` or ``dsph.casexml.ParticleBlock`` -- in any order. Ids
+    outside every block raise :class:`DsphError`.
     """
-    order = np.argsort([b.begin for b in blocks], kind="stable")
-    begins = np.array([blocks[i].begin for i in order], dtype=np.int64)
-    ends = begins + np.array([blocks[i].count for i in order], dtype=np.int64)
-    ptypes = np.array([blocks[i].ptype for i in order], dtype=np.uint8)
-    mks = np.array([blocks[i].mk for i in order], dtype=np.uint16)
+    blocks = sorted(blocks, key=lambda b: b.begin)
+    begins = np.array([b.begin for b in blocks], dtype=np.int64)
+    ends = begins + np.array([b.count for b in blocks], dtype=np.int64)
+    ptypes = np.array([PTYPE_NAMES.index(b.kind.lower()) for b in blocks], dtype=np.uint8)
+    mks = np.array([b.mk for b in blocks], dtype=np.uint16)
     idp = np.asarray(idp, dtype=np.int64)
     k = np.searchsorted(begins, idp, side="right") - 1
     kc = np.clip(k, 0, max(len(begins) - 1, 0))
@@ -250,7 +247,8 @@ class PartData:
     Arrays are in file order (the solver's cell order, not sorted by Idp). ``pos`` is always
     float64 ``(N, 3)``; ``pos_double`` says whether the file stores ``Posd`` (double) or ``Pos``
     (float). ``arrays`` holds any further array (e.g. ``BoundNor``) as :class:`dsph.bi4.Array`.
-    ``blocks`` is the Mk block table when known (Part_Head.ibi4 / Case.xml).
+    ``blocks`` is the Mk block table when known (Part_Head.ibi4 / Case.xml): a list of
+    :class:`MkBlock` or ``dsph.casexml.ParticleBlock``.
     """
 
     head: CaseHeader
@@ -261,7 +259,7 @@ class PartData:
     rhop: np.ndarray
     pos_double: bool = False
     arrays: dict[str, bi4.Array] = field(default_factory=dict)
-    blocks: list[MkBlock] | None = None
+    blocks: list[Any] | None = None
     source: str | None = field(default=None, repr=False, compare=False)
 
     @property
@@ -337,7 +335,7 @@ class PartData:
 _PART_ARRAYS = ("Idp", "Pos", "Posd", "Vel", "Rhop")
 
 
-def _part_from_root(root: Item, path: str, blocks: list[MkBlock] | None) -> PartData:
+def _part_from_root(root: Item, path: str, blocks: list[Any] | None) -> PartData:
     parts = [c for c in root.items if c.name.startswith("PART_")]
     if len(parts) != 1:
         raise DsphError(f"expected one PART_NNNN item, found {len(parts)}", file=path,
@@ -359,7 +357,7 @@ def _part_from_root(root: Item, path: str, blocks: list[MkBlock] | None) -> Part
     return data
 
 
-def read_part(path: str | Path, blocks: Sequence[MkBlock] | None = None) -> PartData:
+def read_part(path: str | Path, blocks: Sequence[Any] | None = None) -> PartData:
     """Read a ``Part_NNNN.bi4`` (or ``Case.bi4``) particle file.
 
     Parameters
@@ -375,8 +373,18 @@ def read_part(path: str | Path, blocks: Sequence[MkBlock] | None = None) -> Part
                            None if blocks is None else list(blocks))
 
 
-def read_case_bi4(path: str | Path, blocks: Sequence[MkBlock] | None = None) -> PartData:
-    """Read GenCase's ``Case.bi4`` (initial particles, ``Posd`` double positions; spec §2.1)."""
+def read_case_bi4(path: str | Path, blocks: Sequence[Any] | None = None) -> PartData:
+    """Read GenCase's ``Case.bi4`` (initial particles, ``Posd`` double positions; spec §2.1).
+
+    ``blocks`` defaults to the particle blocks of the ``.xml`` of the same name beside it
+    (``Case.xml``, read with :func:`dsph.casexml.read_casexml`), if there is one.
+    """
+    path = Path(path)
+    xml = path.with_suffix(".xml")
+    if blocks is None and xml.is_file():
+        from dsph.casexml import read_casexml   # only when needed: the XML model is heavier
+
+        blocks = read_casexml(xml).blocks
     return _part_from_root(bi4.read_bi4(path, CODE_PART), str(path),
                            None if blocks is None else list(blocks))
 

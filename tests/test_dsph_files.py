@@ -153,9 +153,33 @@ def test_type_mk_mapping_from_block_table():
 
 
 def test_mk_without_block_table_is_an_error(tmp_path):
-    d = F.read_case_bi4(CASES[0])
+    alone = tmp_path / "Case.bi4"                # no Case.xml beside it
+    alone.write_bytes(CASES[0].read_bytes())
+    d = F.read_case_bi4(alone)
     with pytest.raises(DsphError, match="no block table"):
         _ = d.mk
+
+
+@pytest.mark.parametrize("path", CASES, ids=_ids(CASES))
+def test_case_type_and_mk_match_gencase_vtk(path):
+    """Blocks from the Case.xml beside Case.bi4 give GenCase's own Type and Mk (Case_All.vtk)."""
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    reader = vtk.vtkPolyDataReader()
+    reader.SetFileName(str(path.with_name("Case_All.vtk")))
+    reader.Update()
+    pdata = reader.GetOutput().GetPointData()
+    ref = {n: vtk_to_numpy(pdata.GetArray(n)) for n in ("Idp", "Type", "Mk")}
+    d = F.read_case_bi4(path)
+    assert d.blocks is not None
+    order = np.argsort(ref["Idp"])
+    mine = np.argsort(d.idp)
+    assert np.array_equal(d.idp[mine], ref["Idp"][order])
+    assert np.array_equal(d.ptype[mine], ref["Type"][order])
+    assert np.array_equal(d.mk[mine], ref["Mk"][order])
+    np.testing.assert_allclose(d.pos[mine], vtk_to_numpy(reader.GetOutput().GetPoints().GetData())[order],
+                               rtol=6e-8, atol=1e-9)
 
 
 def test_part_head_blocks():
