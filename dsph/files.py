@@ -107,6 +107,11 @@ class MkBlock:
     begin: int
     count: int
 
+    @property
+    def ptype(self) -> int:
+        """Type code of the block's particles (PTYPE_*)."""
+        return PTYPE_NAMES.index(self.kind.lower())
+
 
 def particle_types(idp: np.ndarray, nfixed: int, nmoving: int, nfloat: int, nfluid: int) -> np.ndarray:
     """Type code (PTYPE_*) of every particle from its Idp (spec §2.8).
