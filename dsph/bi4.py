@@ -363,8 +363,9 @@ def _parse_item(r: _Reader) -> Item:
 def _read_all(path: str | Path, code: str | None) -> tuple[str, bool, list[Item]]:
     path = str(path)
     with open(path, "rb") as f:
-        # A bytearray makes the frombuffer arrays writable without copying them.
-        buf = bytearray(f.read())
+        # Read straight into a bytearray: the frombuffer arrays are then writable, no copy made.
+        buf = bytearray(os.fstat(f.fileno()).st_size)
+        f.readinto(buf)
     r = _Reader(buf, path)
     file_code = _parse_header(r, code)
     items = []

@@ -434,6 +434,10 @@ def write_case_bi4(path: str | Path, head: CaseHeader, idp: np.ndarray, pos: np.
     """
     arrays = {}
     if bound_normals is not None:
+        nbound = head.case_nfixed + head.case_nmoving + head.case_nfloat
+        if len(bound_normals) != nbound:
+            raise ValueError(f"BoundNor holds {len(bound_normals)} normals, the case has {nbound} "
+                             "boundary particles")
         arrays["BoundNor"] = bi4.Array("BoundNor", TYPE_FLOAT3,
                                        np.ascontiguousarray(bound_normals, dtype="<f4").reshape(-1, 3))
     data = PartData(head=head, values=PartValues(cpart=0, npok=len(idp)), idp=idp, pos=pos,

@@ -76,6 +76,19 @@ def test_write_case_bi4_gives_gencase_bytes(path, tmp_path):
     assert out.read_bytes() == path.read_bytes()
 
 
+def test_case_bi4_with_boundary_normals(tmp_path):
+    src = F.read_case_bi4(CASES[0])
+    nb = src.head.case_nfixed + src.head.case_nmoving + src.head.case_nfloat
+    normals = np.tile(np.float32([0, 0, 1]), (nb, 1))
+    out = tmp_path / "Case.bi4"
+    F.write_case_bi4(out, src.head, src.idp, src.pos, src.vel, src.rhop, bound_normals=normals)
+    back = F.read_case_bi4(out)
+    assert list(back.arrays) == ["BoundNor"] and np.array_equal(back.arrays["BoundNor"].data, normals)
+    assert "BoundNor.x" not in back.to_dataframe()          # one per boundary particle only
+    with pytest.raises(ValueError, match="BoundNor"):
+        F.write_case_bi4(out, src.head, src.idp, src.pos, src.vel, src.rhop, bound_normals=normals[1:])
+
+
 def test_case_bi4_content_matches_case_xml_counts():
     src = F.read_case_bi4(FIXTURES / "gencase" / "cylinder_fall_2d" / "Case.bi4")
     # Values from the BIFileInfo dump Case_.xml and the README case table.
