@@ -12,7 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from dsph.casexml import CaseXml, read_casexml
+from dsph.casexml import CaseXml, ParticleBlock, read_casexml
+from dsph.constants import TYPE_CODE
 from dsph.errors import DsphError
 from dsph.files import MkBlock, PartHead, read_part_head
 from partvtk.args import Option, OptionReader, parse_int_list
@@ -109,7 +110,7 @@ class DataSource:
             self._xml = read_casexml(path)
         return self._xml
 
-    def blocks(self) -> list[MkBlock] | None:
+    def blocks(self) -> list[MkBlock | ParticleBlock] | None:
         """The Mk blocks (Part_Head.ibi4, else the case XML), None when neither is there."""
         head = self.head()
         if head is not None:
@@ -117,8 +118,8 @@ class DataSource:
         xml = self.case_xml()
         if xml is None:
             return None
-        return [MkBlock(b.kind, b.mk, b.mktype, b.begin, b.count) for b in xml.blocks]
+        return list(xml.blocks)
 
     def mk_types(self) -> dict[int, int]:
         """Type code of every mk of the case."""
-        return {b.mk: b.ptype for b in (self.blocks() or [])}
+        return {b.mk: TYPE_CODE[b.kind.lower()] for b in (self.blocks() or [])}
