@@ -340,15 +340,28 @@ class PartData:
 _PART_ARRAYS = ("Idp", "Pos", "Posd", "Vel", "Rhop")
 
 
+def _get_pos(item: Item) -> tuple[np.ndarray, bool]:
+    """Positions as float64 (N, 3) from ``Posd`` (double3) or ``Pos`` (float3), and which one."""
+    if item.has_array("Posd"):
+        return item.array("Posd", TYPE_DOUBLE3), True
+    return item.array("Pos", TYPE_FLOAT3).astype(np.float64), False
+
+
+def _set_pos(item: Item, pos: np.ndarray, pos_double: bool) -> None:
+    """Store positions as ``Posd`` (double3) or ``Pos`` (float3)."""
+    if pos_double:
+        item.set_array("Posd", TYPE_DOUBLE3, pos)
+    else:
+        item.set_array("Pos", TYPE_FLOAT3, pos)
+
+
 def _part_from_root(root: Item, path: str, blocks: list[Any] | None) -> PartData:
     parts = [c for c in root.items if c.name.startswith("PART_")]
     if len(parts) != 1:
         raise DsphError(f"expected one PART_NNNN item, found {len(parts)}", file=path,
                         element=root.name)
     item = parts[0]
-    pos_double = item.has_array("Posd")
-    pos = (item.array("Posd", TYPE_DOUBLE3) if pos_double
-           else item.array("Pos", TYPE_FLOAT3).astype(np.float64))
+    pos, pos_double = _get_pos(item)
     npok = item.get("Npok", TYPE_UINT)
     data = PartData(head=_from_item(CaseHeader, root), values=PartValues.from_item(item),
                     idp=item.array("Idp", TYPE_UINT), pos=pos, vel=item.array("Vel", TYPE_FLOAT3),
@@ -400,10 +413,7 @@ def part_root(data: PartData) -> Item:
     item = data.values.to_item()
     root.items.append(item)
     item.set_array("Idp", TYPE_UINT, data.idp)
-    if data.pos_double:
-        item.set_array("Posd", TYPE_DOUBLE3, data.pos)
-    else:
-        item.set_array("Pos", TYPE_FLOAT3, data.pos)
+    _set_pos(item, data.pos, data.pos_double)
     item.set_array("Vel", TYPE_FLOAT3, data.vel)
     item.set_array("Rhop", TYPE_FLOAT, data.rhop)
     for a in data.arrays.values():
@@ -458,6 +468,7 @@ def _write_list(path: str | Path, code: str, head: Item, parts: Sequence[Item]) 
 
 
 def _append(path: str | Path, code: str, head: Item, part: Item) -> None:
+    """Append ``part``; ``head`` is written only when the file does not exist yet."""
     bi4.append_list(path, part, code=code, root=head)
 
 
@@ -717,9 +728,7 @@ class PartOutPart:
     @classmethod
     def from_item(cls, item: Item) -> PartOutPart:
         """Read one appended PART item (``Pos`` float3 or ``Posd`` double3)."""
-        pos_double = item.has_array("Posd")
-        pos = (item.array("Posd", TYPE_DOUBLE3) if pos_double
-               else item.array("Pos", TYPE_FLOAT3).astype(np.float64))
+        pos, pos_double = _get_pos(item)
         return _from_item(cls, item, pos=pos, vel=item.array("Vel", TYPE_FLOAT3),
                           rhop=item.array("Rhop", TYPE_FLOAT),
                           motive=item.array("Motive", TYPE_UCHAR), pos_double=pos_double)
@@ -727,10 +736,7 @@ class PartOutPart:
     def to_item(self) -> Item:
         """The appended item (hide=1): values, then Idp, Pos|Posd, Vel, Rhop, Motive."""
         item = _into_item(self, Item(_part_name(self.cpart), hide=True))
-        if self.pos_double:
-            item.set_array("Posd", TYPE_DOUBLE3, self.pos)
-        else:
-            item.set_array("Pos", TYPE_FLOAT3, self.pos)
+        _set_pos(item, self.pos, self.pos_double)
         item.set_array("Vel", TYPE_FLOAT3, self.vel)
         item.set_array("Rhop", TYPE_FLOAT, self.rhop)
         item.set_array("Motive", TYPE_UCHAR, self.motive)
