@@ -1,0 +1,142 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  CylinderEntry2D: 2-D (x-z plane, y=0) water entry of a horizontal circular cylinder driven
+  straight down at a constant speed (study case; based on shared/cases/CaseCylinderEntry2D_Def.xml).
+    water      : tankL wide (x = 0 .. tankL), depth deep (z = 0 .. depth); walls depth+0.5 high,
+                 3 wall layers outside the tank. Study sizes 4.0 x 1.0 (variants 2.0 x 0.5, 8.0 x 2.0)
+    cylinder   : radius cylR = 0.1 m, axis along y, centre (tankL/2, depth+0.2): its lowest point is
+                 gap0 = 0.1 m above the free surface at t = 0
+    motion     : imposed velocity (0, 0, -vEntry) from t = 0 (2, 4, 5, 6, 8, 10 m/s) until the
+                 bottom is pen = 0.3 m below the surface: TimeMax = (gap0+pen)/vEntry = 0.4 m / vEntry
+    numerics   : cs0 = coefSound*vEntry (speedsystem fixed at the entry speed), h = coefH*sqrt(2)*dp,
+                 artificial viscosity 0.01, Fourtakas DDT 0.1, Symplectic, Wendland, DBC
+    output     : ~20 PARTs; in-run force gauge "Cylinder" on the cylinder at every step
+                 (GaugesForce_Cylinder.csv)
+  The parameters that vary in the study are <predefinition> variables: run.sh changes them with
+  gencase -evars:vEntry=..:tankL=..:depth=..:coefH=..:coefSound=.. and the resolution with -dp:.
+-->
+<case>
+    <casedef>
+        <constantsdef>
+            <lattice bound="1" fluid="1" />
+            <gravity x="0" y="0" z="-9.81" units_comment="m/s^2" />
+            <rhop0 value="1000" units_comment="kg/m^3" />
+            <rhopgradient value="2" comment="hydrostatic by water column" />
+            <hswl value="0" auto="true" units_comment="m" />
+            <gamma value="7" />
+            <!-- the body moves faster than the dam-break estimate sqrt(g*depth), so the reference
+                 speed is the entry speed: cs0 = coefSound*vEntry -->
+            <speedsystem value="#vEntry" auto="false" units_comment="m/s" />
+            <coefsound value="#coefSound" />
+            <speedsound value="0" auto="true" units_comment="m/s" />
+            <coefh value="#coefH" comment="h = coefh*sqrt(2)*dp in 2-D" />
+            <cflnumber value="0.2" />
+            <h value="0" auto="true" units_comment="m" />
+            <b value="0" auto="true" units_comment="Pa" />
+            <massbound value="0" auto="true" units_comment="kg" />
+            <massfluid value="0" auto="true" units_comment="kg" />
+        </constantsdef>
+        <mkconfig boundcount="240" fluidcount="9" />
+        <geometry>
+            <predefinition>
+                <!-- study inputs (all lengths in metres); any of them can be set with gencase -evars: -->
+                <newvarcte tankL="4.0" depth="1.0" tankH="depth+0.5" _rem="tank and water" />
+                <newvarcte cylR="0.1" gap0="0.1" pen="0.3" vEntry="5.0" _rem="cylinder and its motion" />
+                <newvarcte coefH="1.2" coefSound="20" _rem="numerics" />
+                <newvarcte cylX="tankL/2" cylZ="depth+gap0+cylR" tEnd="(gap0+pen)/vEntry" tOut="tEnd/20" _rem="derived" />
+            </predefinition>
+            <!-- pointmin.y == pointmax.y  => 2-D case in the plane y = 0 -->
+            <definition dp="0.0025" units_comment="m">
+                <pointref x="0" y="0" z="0" />
+                <pointmin x="-0.1" y="0" z="-0.1" />
+                <pointmax x="#tankL+0.1" y="0" z="#tankH+0.1" />
+            </definition>
+            <commands>
+                <mainlist>
+                    <exportvar vars="tankL,depth,tankH,cylR,cylX,cylZ,gap0,pen,vEntry,coefH,coefSound,tEnd" />
+                    <abort if="cylZ+cylR>=tankH" text="The cylinder does not fit below the top of the walls." />
+                    <setshapemode>actual | bound</setshapemode>
+                    <setdrawmode mode="full" />
+                    <!-- water: a solid box; the walls drawn afterwards overwrite the nodes they share -->
+                    <setmkfluid mk="0" />
+                    <drawbox>
+                        <boxfill>solid</boxfill>
+                        <point x="0" y="-0.1" z="0" />
+                        <size x="#tankL" y="0.2" z="#depth" />
+                    </drawbox>
+                    <!-- fixed tank (mkbound 0 -> mk 10): bottom, left and right, 3 layers outwards -->
+                    <setmkbound mk="0" />
+                    <drawbox>
+                        <boxfill>bottom | left | right</boxfill>
+                        <point x="0" y="-0.1" z="0" />
+                        <size x="#tankL" y="0.2" z="#tankH" />
+                        <layers vdp="0,1,2" />
+                    </drawbox>
+                    <!-- moving cylinder (mkbound 10 -> mk 20): axis along y crossing y=0, so the
+                         2-D cut is a filled disc of boundary particles -->
+                    <setmkbound mk="10" />
+                    <drawcylinder radius="#cylR" mask="0">
+                        <point x="#cylX" y="-0.1" z="#cylZ" />
+                        <point x="#cylX" y="0.1" z="#cylZ" />
+                    </drawcylinder>
+                    <shapeout file="" />
+                </mainlist>
+            </commands>
+        </geometry>
+        <motion>
+            <!-- ref = mkbound of the moving particles -->
+            <objreal ref="10">
+                <begin mov="1" start="0" />
+                <mvrect id="1" duration="#tEnd">
+                    <vel x="0" y="0" z="#-vEntry" units_comment="m/s" />
+                </mvrect>
+            </objreal>
+        </motion>
+    </casedef>
+    <execution>
+        <special>
+            <gauges>
+                <default>
+                    <savevtkpart value="false" />
+                    <computedt value="0" comment="measure at every step" units_comment="s" />
+                    <output value="true" />
+                    <outputdt value="0" comment="write every measurement" units_comment="s" />
+                </default>
+                <!-- force of the fluid on the cylinder: GaugesForce_Cylinder.csv -->
+                <force name="Cylinder">
+                    <target mkbound="10" />
+                </force>
+            </gauges>
+        </special>
+        <parameters>
+            <parameter key="SavePosDouble" value="0" />
+            <parameter key="Boundary" value="1" comment="1:DBC 2:mDBC" />
+            <parameter key="StepAlgorithm" value="2" comment="1:Verlet 2:Symplectic" />
+            <parameter key="VerletSteps" value="40" />
+            <parameter key="Kernel" value="2" comment="1:Cubic spline 2:Wendland" />
+            <parameter key="ViscoTreatment" value="1" comment="1:Artificial 2:Laminar+SPS 3:Laminar" />
+            <parameter key="Visco" value="0.01" />
+            <parameter key="ViscoBoundFactor" value="1" />
+            <parameter key="DensityDT" value="2" comment="0:None 1:Molteni 2:Fourtakas 3:Fourtakas full" />
+            <parameter key="DensityDTvalue" value="0.1" />
+            <parameter key="Shifting" value="0" />
+            <parameter key="RigidAlgorithm" value="1" />
+            <parameter key="FtPause" value="0" units_comment="s" />
+            <parameter key="CoefDtMin" value="0.05" />
+            <parameter key="DtIni" value="0" units_comment="s" />
+            <parameter key="DtMin" value="0" units_comment="s" />
+            <parameter key="DtFixed" value="0" units_comment="s" />
+            <parameter key="DtFixedFile" value="NONE" />
+            <parameter key="DtAllParticles" value="1" comment="the fast moving body must take part in the dt estimate" />
+            <parameter key="TimeMax" value="#tEnd" units_comment="s" />
+            <parameter key="TimeOut" value="#tOut" units_comment="s" />
+            <parameter key="RhopOutMin" value="700" units_comment="kg/m^3" />
+            <parameter key="RhopOutMax" value="1300" units_comment="kg/m^3" />
+            <parameter key="MinFluidStop" value="0" />
+            <simulationdomain>
+                <posmin x="default" y="default" z="default" />
+                <posmax x="default" y="default" z="default + 50%" />
+            </simulationdomain>
+        </parameters>
+    </execution>
+</case>

@@ -1,0 +1,84 @@
+"""Figures of the 2-D forced cylinder entry (01_cylinder_entry_2d).
+
+    post.py run OUT                       C_S of one run: OUT/CS.png, OUT/cs_summary.csv
+    post.py froude -o PREFIX OUT...       C_S per Froude number (PREFIX_cs.png), peak C_S vs Fr
+                                          (PREFIX_peak.csv, PREFIX_peak.png)
+    post.py compare --vary KEY -o PREFIX OUT...
+                                          sensitivity to KEY (domain, dp, coefH, coefSound):
+                                          PREFIX_cs.png, PREFIX_peak.csv (+ PREFIX_peak.png for dp)
+
+C_S = F_z/(rho v^2 r) from the in-run force gauge GaugesForce_Cylinder.csv (every step), vt/r from
+the geometric contact; references: Campbell & Weynberg (1980), Miao (1989), pi and 2 pi.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from common import analysis, plots  # noqa: E402
+from dsph.errors import cli_entry  # noqa: E402
+
+NOTES = [f"C_S = F_z/(rho v^2 r) from the in-run force gauge; peak over {analysis.CS_PEAK_WINDOW[0]:g}"
+         f" <= vt/r <= {analysis.CS_PEAK_WINDOW[1]:g}; mean_dev_cw = mean |C_S - C_S,CW|/C_S,CW of the raw"
+         f" curve over {analysis.CS_DEVIATION_WINDOW[0]:g} <= vt/r <= {analysis.CS_DEVIATION_WINDOW[1]:g}",
+         f"smoothed: centred moving average over vt/r = {analysis.CS_SMOOTH_WIDTH:g}"]
+
+
+def _load(outs: list[str], keys: tuple[str, ...]) -> tuple[list, list[dict]]:
+    runs, rows = [], []
+    for out in outs:
+        df, p = analysis.cylinder_cs(out)
+        runs.append((df, p, analysis.label(p, keys)))
+        rows.append(analysis.cylinder_summary(df, p))
+    return runs, rows
+
+
+@cli_entry("post.py")
+def main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(prog="post.py", description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    sub.add_parser("run").add_argument("out")
+    fr = sub.add_parser("froude")
+    fr.add_argument("-o", "--prefix", required=True)
+    fr.add_argument("outs", nargs="+")
+    cmp_ = sub.add_parser("compare")
+    cmp_.add_argument("--vary", required=True, choices=["domain", "dp", "coefH", "coefSound"])
+    cmp_.add_argument("-o", "--prefix", required=True)
+    cmp_.add_argument("outs", nargs="+")
+    a = ap.parse_args(argv)
+
+    if a.cmd == "run":
+        runs, rows = _load([a.out], ("vEntry", "dp", "domain"))
+        print(plots.cs_single(runs[0], Path(a.out) / "CS.png"))
+        print(plots.save_table(rows, Path(a.out) / "cs_summary.csv", NOTES))
+        r = rows[0]
+        print(f"peak C_S raw {r['peak_cs_raw']:.3f} at vt/r {r['vt_r_at_peak_raw']:.3f}, smoothed "
+              f"{r['peak_cs_smooth']:.3f}; mean deviation from Campbell & Weynberg "
+              f"{100 * r['mean_dev_cw']:.0f} %")
+    elif a.cmd == "froude":
+        runs, rows = _load(a.outs, ("vEntry",))
+        runs = [(df, p, f"{lab}, Fr={row['Fr']:.2f}") for (df, p, lab), row in zip(runs, rows)]
+        order = sorted(range(len(runs)), key=lambda k: rows[k]["Fr"])
+        print(plots.cs_panels([runs[k] for k in order], f"{a.prefix}_cs.png",
+                              "2-D cylinder entry at constant speed: C_S per Froude number"))
+        table = plots.save_table(sorted(rows, key=lambda r: r["Fr"]), f"{a.prefix}_peak.csv",
+                                 NOTES + ["Fr = V/sqrt(g D), D = 2r"])
+        print(table)
+        print(plots.peak_cs(pd.DataFrame(rows), "Fr", "Fr = V / sqrt(g D)", f"{a.prefix}_peak.png",
+                            "Peak slamming coefficient against Froude number"))
+    else:
+        runs, rows = _load(a.outs, (a.vary,))
+        print(plots.cs_compare(runs, f"{a.prefix}_cs.png", f"Sensitivity of C_S to {a.vary}"))
+        print(plots.save_table(rows, f"{a.prefix}_peak.csv", NOTES))
+        if a.vary == "dp":
+                print(plots.peak_cs(pd.DataFrame(rows), "dp_m", "dp (m)", f"{a.prefix}_peak.png",
+                                "Peak C_S against particle spacing", logx=True))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,55 @@
+"""Figures of the 2-D cylinder free fall (02_cylinder_fall_2d).
+
+    post.py run OUT                   penetration of one run: OUT/penetration.png, OUT/fall_summary.csv
+    post.py study -o PREFIX OUT...    HB and NB runs against Greenhow & Lin: PREFIX_penetration.png,
+                                      PREFIX_errors.csv
+
+Penetration/D of the body centre (FloatingInfo, every PART) against t sqrt(g/D), t from the contact
+of the lowest point with the still-water level; references: Greenhow & Lin (1983) experiment, BEM
+and delta+SPH curves shown by Sun et al. (2018).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from common import analysis, plots  # noqa: E402
+from dsph.errors import cli_entry  # noqa: E402
+
+NOTES = ["penetration = (z_c(t0) - z_c)/D of the FloatingInfo centre; t0 = lowest point at the still-water"
+         " level (linear interpolation between PARTs); errors against the Greenhow & Lin experimental"
+         " points inside the simulated range, in units of D"]
+
+
+@cli_entry("post.py")
+def main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(prog="post.py", description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    sub.add_parser("run").add_argument("out")
+    st = sub.add_parser("study")
+    st.add_argument("-o", "--prefix", required=True)
+    st.add_argument("outs", nargs="+")
+    a = ap.parse_args(argv)
+
+    outs = [a.out] if a.cmd == "run" else a.outs
+    runs, rows = [], []
+    for out in outs:
+        df, p = analysis.fall_penetration(out)
+        runs.append((df, p, analysis.label(p, ("rhoBody", "dp"))))
+        rows.append(analysis.fall_summary(df, p))
+    if a.cmd == "run":
+        print(plots.penetration(runs, Path(a.out) / "penetration.png"))
+        print(plots.save_table(rows, Path(a.out) / "fall_summary.csv", NOTES))
+    else:
+        print(plots.penetration(runs, f"{a.prefix}_penetration.png"))
+        print(plots.save_table(rows, f"{a.prefix}_errors.csv", NOTES))
+    for r in rows:
+        print(f"{r['case']} dp {r['dp_m']:g}: contact at {r['t_contact_s']:.4f} s, RMS error "
+              f"{r['rms_err_D']:.3f} D, max {r['max_err_D']:.3f} D over {r['n_exp_points']} points")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,60 @@
+"""Figures of the 2-D wedge entry (03_wedge_entry_2d).
+
+    post.py run OUT                      C_w of one run: OUT/CW.png, OUT/cw_summary.csv
+    post.py deadrise -o PREFIX OUT...    C_w against penetration per deadrise (PREFIX_time.png) and
+                                         its mean against deadrise (PREFIX_deadrise.png, PREFIX_cw.csv)
+
+C_w = F tan^2(beta)/(rho V^3 t) from the in-run force gauge GaugesForce_Wedge.csv, t from the
+geometric contact; theory: von Karman (pi) and Wagner (pi^3/4).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from common import analysis, plots  # noqa: E402
+from dsph.errors import cli_entry  # noqa: E402
+
+NOTES = [f"C_w = F tan^2(beta)/(rho V^3 t), t from contact; mean/min/max of the raw gauge values over"
+         f" {analysis.WEDGE_WINDOW[0]:g} <= penetration/height <= {analysis.WEDGE_WINDOW[1]:g};"
+         " theory von Karman pi, Wagner pi^3/4"]
+
+
+@cli_entry("post.py")
+def main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(prog="post.py", description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    sub.add_parser("run").add_argument("out")
+    dr = sub.add_parser("deadrise")
+    dr.add_argument("-o", "--prefix", required=True)
+    dr.add_argument("outs", nargs="+")
+    a = ap.parse_args(argv)
+
+    outs = [a.out] if a.cmd == "run" else a.outs
+    runs, rows = [], []
+    for out in outs:
+        df, p = analysis.wedge_cw(out)
+        runs.append((df, p, analysis.label(p, ("deadrise", "dp"))))
+        rows.append(analysis.wedge_summary(df, p))
+    order = sorted(range(len(rows)), key=lambda k: rows[k]["deadrise_deg"])
+    runs = [runs[k] for k in order]
+    rows = [rows[k] for k in order]
+    if a.cmd == "run":
+        print(plots.wedge_time(runs, Path(a.out) / "CW.png"))
+        print(plots.save_table(rows, Path(a.out) / "cw_summary.csv", NOTES))
+    else:
+        print(plots.wedge_time(runs, f"{a.prefix}_time.png"))
+        print(plots.wedge_deadrise(pd.DataFrame(rows), f"{a.prefix}_deadrise.png"))
+        print(plots.save_table(rows, f"{a.prefix}_cw.csv", NOTES))
+    for r in rows:
+        print(f"beta {r['deadrise_deg']:g} deg: mean C_w {r['cw_mean']:.3f} (min {r['cw_min']:.3f}, "
+              f"max {r['cw_max']:.3f}); von Karman {r['von_karman']:.3f}, Wagner {r['wagner']:.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

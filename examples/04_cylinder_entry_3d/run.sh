@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# 04_cylinder_entry_3d: 3-D cylinder (r 0.1 m, length 0.5 m along y) driven into still water at V
+# in a 2.0 x 2.5 m tank, 0.5 m deep; C_S per unit length from the in-run force gauge.
+#
+#   ./run.sh                     quick preset: V 5 m/s, dp 0.03 m
+#   RES=thesis ./run.sh          thesis preset: dp 0.015 m (the study also runs DP=0.020)
+#   any of V DP COEFH COEFSOUND overrides its preset; --outdir prints the folder
+# Executables: GENCASE DUALSPHYSICS PARTVTK COMPUTEFORCES; PYTHON for post.py.
+# Output: out/V<V>_dp<DP>_h<COEFH>_c<COEFSOUND>/ (or OUT=...): Case.*, Run.out, data/,
+# GaugesForce_Cylinder.csv, particles/*.vtk, csv/ForceCylinder.csv, CS.png, cs_summary.csv.
+set -euo pipefail
+source "$(dirname "$0")/../common/run_common.sh" "$@"
+
+preset V 5 5
+preset DP 0.03 0.015
+preset COEFH 1.2 1.2
+preset COEFSOUND 20 20
+start_run "V${V}_dp${DP}_h${COEFH}_c${COEFSOUND}"
+
+step gencase "$GENCASE" "$case_dir/CylinderEntry3D_Def" "$OUT/Case" -save:all -dp:"$DP" \
+    -evars:"vEntry=$V:coefH=$COEFH:coefSound=$COEFSOUND"
+step dualsphysics "$DUALSPHYSICS" "$OUT/Case" "$OUT" -svres $(solver_options)
+step partvtk-fluid "$PARTVTK" -dirdata "$OUT/data" -savevtk "$OUT/particles/PartFluid" -onlytype:-all,+fluid
+step partvtk-cylinder "$PARTVTK" -dirdata "$OUT/data" -savevtk "$OUT/particles/PartCylinder" -onlymk:20
+step computeforces "$COMPUTEFORCES" -dirdata "$OUT/data" -onlymk:20 -savecsv "$OUT/csv/ForceCylinder"
+step post "$PYTHON" "$case_dir/post.py" run "$OUT"
+echo "== done: $OUT/CS.png"

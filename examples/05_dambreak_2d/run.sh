@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# 05_dambreak_2d: 2-D dam break (1 x 2 m column, 4 m tank), the solver validation case; surge front
+# from the in-run SWL gauge along z = 0.03 m against Koshizuka & Oka (1996).
+#
+#   ./run.sh                     quick preset: dp 0.02 m
+#   RES=thesis ./run.sh          thesis preset: dp 0.01 m (the official example's resolution)
+#   DP and TMAX override their presets; --outdir prints the folder
+# Executables: GENCASE DUALSPHYSICS PARTVTK MEASURETOOL; PYTHON for post.py.
+# Output: out/dp<DP>_t<TMAX>/ (or OUT=...): Case.*, Run.out, data/, GaugesSWL_*.csv,
+# particles/*.vtk, csv/Elevation_Elevation.csv, damtip.png, damtip.csv.
+set -euo pipefail
+source "$(dirname "$0")/../common/run_common.sh" "$@"
+
+preset DP 0.02 0.01
+preset TMAX 1.0 1.0
+start_run "dp${DP}_t${TMAX}"
+
+step gencase "$GENCASE" "$case_dir/DambreakVal2D_Def" "$OUT/Case" -save:all -dp:"$DP" -evars:"tMax=$TMAX"
+step dualsphysics "$DUALSPHYSICS" "$OUT/Case" "$OUT" -svres $(solver_options)
+step partvtk-fluid "$PARTVTK" -dirdata "$OUT/data" -savevtk "$OUT/particles/PartFluid" -onlytype:-all,+fluid
+step measuretool "$MEASURETOOL" -dirdata "$OUT/data" -points "$case_dir/elev.txt" -onlytype:-all,+fluid \
+    -elevation -savecsv "$OUT/csv/Elevation"
+step post "$PYTHON" "$case_dir/post.py" run "$OUT"
+echo "== done: $OUT/damtip.png"

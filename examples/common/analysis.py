@@ -1,0 +1,163 @@
+"""Per-run analyses of the study: from a run folder (``out/<tag>/``) to the curves that are plotted.
+
+A run folder holds GenCase's ``Case.xml`` (exported case variables, constants), the solver's gauge
+CSVs and the tools' CSVs under ``csv/``. Every function returns a DataFrame of raw samples plus a
+dict of run parameters, so the figure code never re-reads files.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import casedata, slamming, smoothing
+
+#: width of the moving average of C_S, in vt/r
+CS_SMOOTH_WIDTH = 0.05
+#: vt/r window of the impact peak (the late hump near vt/r ~ 1 is a pressure wave, not the impact)
+CS_PEAK_WINDOW = (-0.2, 0.5)
+#: vt/r window of the mean deviation from Campbell & Weynberg (shared/perf-reference.md)
+CS_DEVIATION_WINDOW = (0.1, 1.0)
+#: penetration window zeta/H of the mean wedge coefficient (before Wagner chine wetting, 2/pi)
+WEDGE_WINDOW = (0.1, 0.5)
+
+
+def run_params(run: str | Path) -> dict[str, float]:
+    """Case variables and constants of a run folder (its ``Case.xml``), plus ``dim`` and ``run``."""
+    run = Path(run)
+    p = casedata.read_case_xml(run / "Case.xml")
+    p["dim"] = 2 if p.get("data2d") else 3
+    p["run"] = str(run)
+    return p
+
+
+def label(p: dict, keys: tuple[str, ...]) -> str:
+    """Short legend text from run parameters, e.g. ``V=5 m/s, dp=0.01 m``."""
+    names = {"vEntry": ("V", "m/s"), "dp": ("dp", "m"), "coefH": ("coefh", ""),
+             "coefSound": ("coefsound", ""), "deadrise": ("beta", "deg"), "rhoBody": ("rho_b", "kg/m3")}
+    parts = []
+    for k in keys:
+        if k == "domain":
+            parts.append(f"{p['tankL']:g} x {p['depth']:g} m")
+            continue
+        name, unit = names.get(k, (k, ""))
+        parts.append(f"{name}={p[k]:g}{(' ' + unit) if unit else ''}")
+    return ", ".join(parts)
+
+
+def cylinder_cs(run: str | Path, gauge: str = "Cylinder") -> tuple[pd.DataFrame, dict]:
+    """C_S against vt/r from the in-run force gauge of a forced cylinder entry (2-D or 3-D).
+
+    Returns columns ``time``, ``vt_r``, ``cs`` and the run parameters; in 3-D the force is divided
+    by the cylinder length ``cylLen`` (C_S per unit length, comparable with 2-D).
+    """
+    p = run_params(run)
+    g = casedata.read_gauge(Path(run) / f"GaugesForce_{gauge}.csv")
+    length = p.get("cylLen", 1.0) if p["dim"] == 3 else 1.0
+    v, r = p["vEntry"], p["cylR"]
+    df = pd.DataFrame({"time": g["time"].to_numpy(float)})
+    df["vt_r"] = slamming.submergence(df["time"], p["gap0"] / v, v, r)
+    df["cs"] = slamming.slamming_coefficient(g["forcez"].to_numpy(float), p["rhop0"], v, r, length)
+    return df, p
+
+
+def cylinder_summary(df: pd.DataFrame, p: dict) -> dict:
+    """Peak C_S (raw and smoothed), its vt/r, and the mean deviation from Campbell & Weynberg."""
+    xs, ys = smoothing.moving_average(df["vt_r"], df["cs"], CS_SMOOTH_WIDTH)
+    cw = casedata.read_ref("cylinder_cs_campbell_weynberg_1980")
+    peak_raw, at_raw = slamming.peak(df["vt_r"], df["cs"], *CS_PEAK_WINDOW)
+    peak_s, at_s = slamming.peak(xs, ys, *CS_PEAK_WINDOW)
+    return {
+        "V_m_s": p["vEntry"], "Fr": slamming.froude(p["vEntry"], 2 * p["cylR"], abs(p["gravity_z"])),
+        "dp_m": p["dp"], "tankL_m": p["tankL"], "depth_m": p["depth"], "coefh": p["coefH"],
+        "coefsound": p["coefSound"],
+        "peak_cs_raw": peak_raw, "vt_r_at_peak_raw": at_raw,
+        "peak_cs_smooth": peak_s, "vt_r_at_peak_smooth": at_s,
+        "mean_dev_cw": slamming.mean_relative_deviation(df["vt_r"], df["cs"], cw["vt_over_r"], cw["Cs"],
+                                                        *CS_DEVIATION_WINDOW),
+        "run": Path(p["run"]).name,
+    }
+
+
+def wedge_cw(run: str | Path, gauge: str = "Wedge") -> tuple[pd.DataFrame, dict]:
+    """Wedge coefficient C_w(t) from the in-run force gauge; columns ``time``, ``zeta_h``, ``cw``.
+
+    ``zeta_h`` = penetration of the apex / wedge height, t from the geometric contact gap0/V.
+    """
+    p = run_params(run)
+    g = casedata.read_gauge(Path(run) / f"GaugesForce_{gauge}.csv")
+    v = p["vEntry"]
+    t0 = p["gap0"] / v
+    t = g["time"].to_numpy(float)
+    df = pd.DataFrame({"time": t, "zeta_h": v * (t - t0) / p["wedgeH"]})
+    df["cw"] = slamming.wedge_coefficient(g["forcez"].to_numpy(float), t, t0, p["rhop0"], v, p["deadrise"])
+    return df, p
+
+
+def wedge_summary(df: pd.DataFrame, p: dict) -> dict:
+    """Mean, min and max of C_w over the penetration window ``WEDGE_WINDOW`` (raw samples)."""
+    sel = (df["zeta_h"] >= WEDGE_WINDOW[0]) & (df["zeta_h"] <= WEDGE_WINDOW[1])
+    c = df.loc[sel, "cw"]
+    return {"deadrise_deg": p["deadrise"], "V_m_s": p["vEntry"], "dp_m": p["dp"],
+            "cw_mean": float(c.mean()) if len(c) else math.nan,
+            "cw_min": float(c.min()) if len(c) else math.nan,
+            "cw_max": float(c.max()) if len(c) else math.nan,
+            "von_karman": slamming.WEDGE_VON_KARMAN, "wagner": slamming.WEDGE_WAGNER,
+            "run": Path(p["run"]).name}
+
+
+def fall_penetration(run: str | Path, mk: int = 60) -> tuple[pd.DataFrame, dict]:
+    """Penetration/D of the floating cylinder's centre against t*sqrt(g/D) from FloatingInfo.
+
+    Reads ``csv/FloatingMotion_mk<mk>.csv``; columns ``time``, ``tstar``, ``pen``; the contact time
+    is stored as ``p["t_contact"]``.
+    """
+    p = run_params(run)
+    f = casedata.read_dsph_csv(Path(run) / "csv" / f"FloatingMotion_mk{mk}.csv")
+    tstar, pen, t0 = slamming.penetration(f["time"].to_numpy(float), f["center.z"].to_numpy(float),
+                                          p["depth"], p["cylR"], abs(p["gravity_z"]))
+    p["t_contact"] = t0
+    return pd.DataFrame({"time": f["time"], "tstar": tstar, "pen": pen}), p
+
+
+def fall_summary(df: pd.DataFrame, p: dict) -> dict:
+    """Contact time and RMS/max error of the penetration against the Greenhow & Lin experiment."""
+    case = "HB" if p["rhoBody"] < 750 else "NB"
+    exp = casedata.read_ref(f"greenhow_lin_1983_{case}_experimental_sun2018")
+    after = df["tstar"] >= 0
+    err = slamming.deviations_at(df.loc[after, "tstar"], df.loc[after, "pen"],
+                                 exp["t_sqrt_g_over_D"], exp["penetration_over_D"])
+    return {"case": case, "rho_body": p["rhoBody"], "dp_m": p["dp"], "t_contact_s": p["t_contact"],
+            "n_exp_points": int(len(err)),
+            "rms_err_D": float(np.sqrt(np.mean(err ** 2))) if len(err) else math.nan,
+            "max_err_D": float(np.max(np.abs(err))) if len(err) else math.nan,
+            "run": Path(p["run"]).name}
+
+
+def dam_tip(run: str | Path, gauge: str = "Swl_z003") -> tuple[pd.DataFrame, dict]:
+    """Surge front x/L against t*sqrt(2g/L) from the SWL gauge along z = 0.03 m (L = column width)."""
+    p = run_params(run)
+    g = casedata.read_gauge(Path(run) / f"GaugesSWL_{gauge}.csv")
+    length = p["colL"]
+    df = pd.DataFrame({"time": g["time"], "x_tip": g["swlx"]})
+    df["T"] = df["time"] * math.sqrt(2 * abs(p["gravity_z"]) / length)
+    df["Z"] = df["x_tip"] / length
+    return df, p
+
+
+def dam_column(run: str | Path, gauge: str = "Swl_x02") -> pd.DataFrame:
+    """Water height at x = 0.2 m by the in-run SWL gauge and by MeasureTool -elevation (column 0).
+
+    Columns ``time``, ``h_gauge`` and, where ``csv/Elevation_Elevation.csv`` exists, ``time_mt``,
+    ``h_measuretool`` (NaN-padded: the two tools sample at different times).
+    """
+    g = casedata.read_gauge(Path(run) / f"GaugesSWL_{gauge}.csv")
+    out = pd.DataFrame({"time": g["time"], "h_gauge": g["swlz"]})
+    mt_file = Path(run) / "csv" / "Elevation_Elevation.csv"
+    if mt_file.exists():
+        mt = casedata.read_measuretool(mt_file)
+        mt_cols = pd.DataFrame({"time_mt": mt["Time"], "h_measuretool": mt["Elevation_0"]})
+        out = pd.concat([out, mt_cols], axis=1)
+    return out

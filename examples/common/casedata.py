@@ -1,0 +1,84 @@
+"""Readers for the files a study run leaves behind and for the reference data.
+
+* ``Case.xml`` (GenCase output): ``<uservars>`` exported variables and ``<constants>``;
+* in-run gauge CSVs of the solver (``GaugesForce_<name>.csv``, ``GaugesSWL_<name>.csv``);
+* tool CSVs: ComputeForces, FloatingInfo ``<base>_mk<mk>.csv``, MeasureTool ``<base>_<Var>.csv``;
+* reference CSVs in ``examples/common/ref/`` (copies of ``shared/refdata``, ``#`` header lines).
+
+All DualSPHysics CSVs are ``;``-separated with the unit in each header cell (``time [s]``); some
+lines end with a trailing ``;`` and the Windows tools write CRLF. Columns are returned under their
+name without the unit (``time``, ``forcez``, ``center.z``).
+"""
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import pandas as pd
+from lxml import etree
+
+REF_DIR = Path(__file__).resolve().parent / "ref"
+
+
+def _strip_unit(name: str) -> str:
+    return name.split(" [", 1)[0].strip()
+
+
+def read_dsph_csv(path: str | Path, header_line: int = 0) -> pd.DataFrame:
+    """Read a ``;``-separated DualSPHysics CSV whose header is line ``header_line`` (0-based).
+
+    Empty columns made by a trailing ``;`` are dropped; header cells lose their ``[unit]``.
+    """
+    df = pd.read_csv(path, sep=";", skiprows=header_line, skipinitialspace=True)
+    df = df.loc[:, [not str(c).startswith("Unnamed") for c in df.columns]]
+    df.columns = [_strip_unit(str(c)) for c in df.columns]
+    return df
+
+
+def read_gauge(path: str | Path) -> pd.DataFrame:
+    """In-run gauge CSV (gauges.md, "Output files"): ``time [s];force [N];forcex [N];...``."""
+    return read_dsph_csv(path)
+
+
+def read_measuretool(path: str | Path) -> pd.DataFrame:
+    """MeasureTool CSV: position rows (first cell a blank) precede the ``Part;Time [s];...`` header."""
+    lines = Path(path).read_text().splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("Part;"))
+    return read_dsph_csv(io.StringIO("\n".join(lines[start:])))
+
+
+def read_case_xml(path: str | Path) -> dict[str, float]:
+    """Exported variables (``<uservars><varnum>``) and constants of a GenCase ``Case.xml``.
+
+    Constants come under their element name (``dp``, ``h``, ``b``, ``rhop0``, ``gamma``,
+    ``massfluid``...; ``data2d`` as 1.0/0.0), gravity as ``gravity_z``; user variables under their
+    own name; the particle totals of ``<particles>`` as ``np``, ``nb``, ``nbf``.
+    """
+    tree = etree.parse(str(path), etree.XMLParser(resolve_entities=False, no_network=True))
+    out: dict[str, float] = {}
+    for el in tree.iterfind(".//execution/constants/*"):
+        value = el.get("value")
+        if value is not None:
+            word = value.strip().lower()
+            out[el.tag] = 1.0 if word == "true" else 0.0 if word == "false" else float(value)
+        elif el.tag == "gravity":
+            for axis in "xyz":
+                out[f"gravity_{axis}"] = float(el.get(axis))
+    particles = tree.find(".//execution/particles")
+    if particles is not None:
+        for key in ("np", "nb", "nbf"):
+            out[key] = float(particles.get(key))
+    for el in tree.iterfind(".//execution/uservars/varnum"):
+        out[el.get("name")] = float(el.get("value"))
+    return out
+
+
+def read_ref(name: str) -> pd.DataFrame:
+    """Reference table ``examples/common/ref/<name>.csv`` (comma-separated, ``#`` comment lines)."""
+    return pd.read_csv(REF_DIR / f"{name}.csv", comment="#")
+
+
+def ref_source(name: str) -> str:
+    """The ``# source:`` line of a reference table, for figure captions and tables."""
+    first = (REF_DIR / f"{name}.csv").read_text().splitlines()[0]
+    return first.removeprefix("# source:").strip()

@@ -1,0 +1,71 @@
+# Shared part of examples/*/run.sh (sourced, not executed), in the manner of DualSPHysics's
+# xCase_linux64_CPU.sh: the tools, the resolution presets, one function per pipeline step.
+#
+# Environment read here:
+#   GENCASE DUALSPHYSICS PARTVTK MEASURETOOL COMPUTEFORCES FLOATINGINFO   executables (default: PATH)
+#   PYTHON         interpreter for post.py (default: python3 on PATH)
+#   RES            quick | thesis: the preset each run.sh takes its defaults from (default quick)
+#   OUT            output folder of the run (default: <case>/out/<tag of the parameters>)
+#   NSTEPS         stop the solver after this many steps (smoke runs; default: run to TimeMax)
+# A run.sh called with --outdir prints the folder it would write and exits (used by the Makefile).
+
+run_args=("$@")
+
+: "${GENCASE:=gencase}"
+: "${DUALSPHYSICS:=dualsphysics}"
+: "${PARTVTK:=partvtk}"
+: "${MEASURETOOL:=measuretool}"
+: "${COMPUTEFORCES:=computeforces}"
+: "${FLOATINGINFO:=floatinginfo}"
+: "${PYTHON:=python3}"
+: "${RES:=quick}"
+: "${NSTEPS:=}"
+
+case_dir="$(cd "$(dirname "${BASH_SOURCE[1]}")" && pwd)"
+case_name="$(basename "$case_dir")"
+
+case "$RES" in
+    quick|thesis) ;;
+    *) echo "$case_name/run.sh: RES=$RES: expected quick or thesis" >&2; exit 2 ;;
+esac
+
+# preset NAME QUICK THESIS: give NAME its RES default unless the caller set it.
+preset() {
+    if [ -z "${!1:-}" ]; then
+        if [ "$RES" = quick ]; then printf -v "$1" '%s' "$2"; else printf -v "$1" '%s' "$3"; fi
+    fi
+    export "${1?}"
+}
+
+# start_run TAG: fix the output folder (OUT or out/TAG); with --outdir print it and stop.
+start_run() {
+    OUT="${OUT:-$case_dir/out/$1}"
+    if [ "${run_args[0]:-}" = "--outdir" ]; then
+        echo "$OUT"
+        exit 0
+    fi
+    mkdir -p "$OUT/logs"
+    echo "== $case_name ($RES): $OUT"
+}
+
+# step NAME CMD...: run one stage, its console output also in $OUT/logs/NAME.log; stop the whole
+# script at the first failure, naming the stage and its exit code (the tool's own message is above).
+step() {
+    local name="$1"; shift
+    if ! command -v "$1" >/dev/null 2>&1; then
+        echo "$case_name/run.sh: step '$name': program '$1' not found (set the matching variable, e.g. GENCASE=...)" >&2
+        exit 127
+    fi
+    echo "-- $name: $*"
+    local rc=0
+    "$@" 2>&1 | tee "$OUT/logs/$name.log" || rc=$?
+    if [ "$rc" -ne 0 ]; then
+        echo "$case_name/run.sh: step '$name' failed (exit $rc): $*" >&2
+        exit "$rc"
+    fi
+}
+
+# solver_options: the optional -nsteps: of a smoke run.
+solver_options() {
+    if [ -n "$NSTEPS" ]; then echo "-nsteps:$NSTEPS"; fi
+}
