@@ -5,17 +5,20 @@ Contents of every file kind follow spec ``bi4-and-tools.md`` §2; the container 
 (and arrays) of the file in the order DualSPHysics writes them, so writing a model read from a
 real file gives the same bytes back.
 
-=========================  ======================  ==========================================
-file                        reader                  writer
-=========================  ======================  ==========================================
-``Case.bi4`` (GenCase)      :func:`read_case_bi4`   :func:`write_case_bi4`
-``data/Part_NNNN.bi4``      :func:`read_part`       :func:`write_part`
-``data/PartInfo.ibi4``      :func:`read_part_info`  :func:`write_part_info`, :func:`append_part_info`
-``data/Part_Head.ibi4``     :func:`read_part_head`  :func:`write_part_head`
-``data/PartFloatInfo.ibi4`` :func:`read_float_info` :func:`write_float_info`, :func:`append_float_info`
-``data/PartOut_NNN.obi4``   :func:`read_part_out`   :func:`write_part_out`, :func:`append_part_out`
-``data/PartMotionRef.ibi4`` :func:`read_motion_ref` :func:`write_motion_ref`, :func:`append_motion_ref`
-=========================  ======================  ==========================================
+Readers and writers, per file (``data/`` = the solver's output folder):
+
+* ``Case.bi4`` (GenCase): :func:`read_case_bi4`, :func:`write_case_bi4`
+* ``data/Part_NNNN.bi4``: :func:`read_part`, :func:`write_part`
+* ``data/PartInfo.ibi4``: :func:`read_part_info`, :func:`write_part_info`, :func:`append_part_info`
+* ``data/Part_Head.ibi4``: :func:`read_part_head`, :func:`write_part_head`
+* ``data/PartFloatInfo.ibi4`` and ``PartFloatInfo2.ibi4``: :func:`read_float_info`,
+  :func:`write_float_info`, :func:`append_float_info`
+* ``data/PartOut_NNN.obi4``: :func:`read_part_out`, :func:`write_part_out`, :func:`append_part_out`
+* ``data/PartMotionRef.ibi4`` (and ``PartMotionRef2``): :func:`read_motion_ref`,
+  :func:`write_motion_ref`, :func:`append_motion_ref`
+
+Appenders create a missing list file with the given head item first, as the solver does at its
+first output part.
 """
 from __future__ import annotations
 
