@@ -307,3 +307,24 @@ def test_append_killed_midway_leaves_previous_file(tmp_path, monkeypatch):
 def test_append_to_missing_file_needs_root(tmp_path):
     with pytest.raises(DsphError, match="does not exist"):
         bi4.append_list(tmp_path / "x.ibi4", bi4.Item("PART_0000"))
+
+
+def test_random_corruption_gives_dsph_error_or_a_tree(tmp_path):
+    """Flipped bytes anywhere in a real list file: either it still parses or DsphError, never
+    another exception (IndexError, struct.error, MemoryError...)."""
+    src = (FIXTURES / "solver" / "cylinder_fall_2d" / "data" / "PartMotionRef.ibi4").read_bytes()
+    rng = np.random.default_rng(12345)
+    bad = tmp_path / "m.ibi4"
+    outcomes = {"ok": 0, "error": 0}
+    for _ in range(400):
+        raw = bytearray(src)
+        for i in rng.integers(0, len(raw), size=rng.integers(1, 4)):
+            raw[i] = rng.integers(0, 256)
+        bad.write_bytes(bytes(raw))
+        try:
+            bi4.read_list(bad)
+            outcomes["ok"] += 1
+        except DsphError as e:
+            assert str(bad) in e.oneline()
+            outcomes["error"] += 1
+    assert outcomes["error"] > 100      # most flips hit structure, not only payload
