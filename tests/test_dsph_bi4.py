@@ -328,3 +328,15 @@ def test_random_corruption_gives_dsph_error_or_a_tree(tmp_path):
             assert str(bad) in e.oneline()
             outcomes["error"] += 1
     assert outcomes["error"] > 100      # most flips hit structure, not only payload
+
+
+def test_absent_values_block_is_accepted(tmp_path):
+    """values_size 0 = no values block (what the C++ writer emits for hidevalues with all=false,
+    spec §1.5/§1.7): strip the empty block of a written item and patch its size to 0."""
+    path = tmp_path / "e.bi4"
+    bi4.write_bi4(path, bi4.Item("Empty"))
+    raw = bytearray(path.read_bytes()[:-15])
+    struct.pack_into("<I", raw, len(raw) - 4, 0)
+    path.write_bytes(bytes(raw))
+    item = bi4.read_bi4(path, "Empty")
+    assert item.name == "Empty" and not item.values and not item.arrays and not item.items
