@@ -1,7 +1,7 @@
 """Constants every pydsph tool shares: particle kinds and type codes, kernel support, domain border.
 
 Sources: bi4-and-tools.md §2.8 (type from Idp, ``Type`` values in VTK/CSV), §3.4 (block order),
-solver-numerics.md §1.2-1.3 (kernel support 2h, r^2 lower bound), fixtures README (map border 0.05 h).
+solver-numerics.md §1.2 (kernel support 2h), fixtures README (map border 0.05 h).
 """
 from __future__ import annotations
 
@@ -18,9 +18,6 @@ TYPE_CODE: dict[str, int] = {"fixed": TYPE_FIXED, "moving": TYPE_MOVING, "floati
 
 #: Kernel support radius in units of h (both kernels): KernelSize = 2 h.
 KERNEL_SUPPORT_FACTOR = 2.0
-
-#: Pairs with r^2 below this are the particle itself and are skipped (FunSphKernel.h ALMOSTZERO).
-KERNEL_R2_MIN = 1e-18
 
 #: The map domain is the particle box grown by this many h on each side (Run.out MapRealPos(border)).
 DOMAIN_BORDER_H = 0.05
