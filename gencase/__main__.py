@@ -1,0 +1,4 @@
+"""``python -m gencase``."""
+from gencase.cli import main
+
+raise SystemExit(main())

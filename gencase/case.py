@@ -1,0 +1,158 @@
+"""Build a case from its ``*_Def.xml``: read, draw, classify, derive (spec gencase-xml.md §1.2).
+
+:func:`build_case` runs GenCase's steps in order and returns a :class:`Case` holding everything the
+output files need; it writes nothing.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from lxml import etree
+
+from dsph.casexml import FloatingData
+from gencase import constants as ctes
+from gencase.draw import Program
+from gencase.expr import Variables
+from gencase.floatings import body_data, read_floatings
+from gencase.lattice import Lattice
+from gencase.motion import moving_refs
+from gencase.particles import Particles, collect, fluid_depth, hydrostatic_density
+from gencase.xmlread import Reader, children, load_xml
+
+_CASEDEF = {"constantsdef", "mkconfig", "geometry", "initials", "floatings", "properties", "motion",
+            "normals", "vres", "patterns"}
+_NOT_SUPPORTED = {"initials", "properties", "normals", "vres", "patterns"}
+
+
+@dataclass
+class Case:
+    """A generated case (nothing written yet)."""
+
+    name: str
+    source: Path
+    tree: etree._ElementTree
+    rd: Reader
+    lat: Lattice
+    cdef: ctes.ConstantsDef
+    derived: ctes.Derived
+    boundcount: int
+    fluidcount: int
+    program: Program
+    parts: Particles
+    floating: dict[int, FloatingData]
+    moving_order: list[int]
+    motion: etree._Element | None
+    log_variables: str = ""
+    warnings: list[str] = field(default_factory=list)
+
+    @property
+    def mkboundfirst(self) -> int:
+        return self.fluidcount + 1
+
+    @property
+    def mkfluidfirst(self) -> int:
+        return 1
+
+
+def _predefined(v: Variables, cd: ctes.ConstantsDef, lat: Lattice, name: str) -> str:
+    """Define GenCase's predefined variables (spec §1.4); returns the log line listing them."""
+    dim = lat.dim
+    pre = [("Gravity_x", cd.gravity[0]), ("Gravity_y", cd.gravity[1]), ("Gravity_z", cd.gravity[2]),
+           ("Rhop0", cd.rhop0), ("VResId", 0.0), ("Dp", lat.dp),
+           ("PosMin_x", lat.pointmin[0]), ("PosMin_y", lat.pointmin[1]), ("PosMin_z", lat.pointmin[2]),
+           ("PosMax_x", lat.pointmax[0]), ("PosMax_y", lat.pointmax[1]), ("PosMax_z", lat.pointmax[2]),
+           ("CaseName", name), ("Data2D", float(lat.twod)),
+           ("Data2DPosy", lat.origin[1] if lat.twod else 0.0),
+           ("H", ctes.smoothing_length(cd, lat.dp, dim)),
+           ("MassBound", ctes.particle_mass(cd, lat.dp, dim, True)),
+           ("MassFluid", ctes.particle_mass(cd, lat.dp, dim, False))]
+    for k, val in pre:
+        v.define(k, val, user=False)
+    return "  ".join(f'{k}=["{val}"]' if isinstance(val, str) else f"{k}=[{val:g}]" for k, val in pre)
+
+
+def _definition(rd: Reader, geometry: etree._Element, dp_override: float | None) -> Lattice:
+    d = rd.child(geometry, "definition")
+    rd.check_children(d, {"pointref", "pointmin", "pointmax"})
+    dp = rd.num(d, "dp") if dp_override is None else dp_override
+    if not dp > 0 or not math.isfinite(dp):
+        raise rd.error(d, f"dp must be a positive number, not {dp:g}")
+    pmin = rd.child_vec(d, "pointmin")
+    pmax = rd.child_vec(d, "pointmax")
+    if np.any(pmax < pmin):
+        raise rd.error(d, "pointmax must not be below pointmin in any axis")
+    if np.sum(pmax == pmin) > 1 or pmax[0] == pmin[0] or pmax[2] == pmin[2]:
+        raise rd.error(d, "only y may be flat (pointmin.y == pointmax.y makes the case 2-D)")
+    pref_el = rd.child(d, "pointref", required=False)
+    pref = None if pref_el is None else rd.vec(pref_el)
+    return Lattice.build(dp, pmin, pmax, pref)
+
+
+def build_case(source: Path, name: str, dp_override: float | None = None) -> Case:
+    """Run GenCase's steps on ``source`` (spec §1.2); DsphError on bad input."""
+    tree = load_xml(source)
+    root = tree.getroot()
+    variables = Variables()
+    rd = Reader(source, variables)
+    if root.tag != "case":
+        raise rd.error(root, "the root element must be <case>")
+    rd.check_children(root, {"casedef", "execution"})
+    casedef = rd.child(root, "casedef")
+    rd.check_children(casedef, _CASEDEF)
+    for c in children(casedef):
+        if c.tag in _NOT_SUPPORTED:
+            raise rd.error(c, "not supported yet")
+    cd = ctes.read_constantsdef(rd, rd.child(casedef, "constantsdef"))
+    mkc = rd.child(casedef, "mkconfig")
+    rd.check_children(mkc, {"mkorientbound", "mkorientfluid"})
+    boundcount, fluidcount = rd.integer(mkc, "boundcount"), rd.integer(mkc, "fluidcount")
+    if boundcount < 1 or fluidcount < 1 or boundcount + fluidcount > 255:
+        raise rd.error(mkc, "boundcount and fluidcount must be >= 1 with at most 255 mk values in all")
+    geometry = rd.child(casedef, "geometry")
+    rd.check_children(geometry, {"predefinition", "definition", "commands"})
+    pre = rd.child(geometry, "predefinition", required=False)
+    if pre is not None:
+        prog0 = Program(rd, None, boundcount, fluidcount)
+        for el in children(pre):
+            if el.tag not in ("newvarcte", "newvar", "setvar"):
+                raise rd.error(el, f"element '{el.tag}' is invalid inside <predefinition>")
+            prog0.command(el)
+    lat = _definition(rd, geometry, dp_override)
+    if lat.n[0] * lat.n[1] * lat.n[2] == 0:
+        raise rd.error(rd.child(geometry, "definition"), "pointmin..pointmax holds no lattice node")
+    logvars = _predefined(variables, cd, lat, name)
+
+    prog = Program(rd, lat, boundcount, fluidcount)
+    prog.run(rd.child(geometry, "commands"))
+
+    motion_el = rd.child(casedef, "motion", required=False)
+    movers = moving_refs(rd, motion_el, boundcount)
+    floats = read_floatings(rd, rd.child(casedef, "floatings", required=False), boundcount)
+    for mk in set(movers) & set(floats):
+        raise rd.error(movers[mk], f"mkbound {mk} is both moving and floating: combining floating "
+                                   "and moving objects is not allowed")
+    drawn_bound = {int(v) - 1 for v in np.unique(prog.labels[prog.labels > 0])}
+    for mk, el in list(movers.items()) + [(m, f.el) for m, f in floats.items()]:
+        if mk not in drawn_bound:
+            raise rd.error(el, f"no boundary particles with mkbound {mk} were drawn")
+    if not np.any(prog.labels < 0):
+        raise rd.error(rd.child(geometry, "commands"), "the case has no fluid particles")
+
+    parts = collect(prog.labels, lat, cd, set(movers), set(floats), fluidcount)
+    d, depth, how = fluid_depth(parts, prog.labels, lat, cd.rhopgradient, set(floats))
+    der = ctes.derive(cd, lat.dp, lat.dim, depth, how)
+    fl = slice(parts.n - len(d), parts.n)
+    if cd.rhopgradient != 1:
+        parts.rhop[fl] = hydrostatic_density(d, cd.rhop0, cd.g, der.b, cd.gamma).astype(np.float32)
+    floating = {}
+    for b in parts.blocks:
+        if b.kind == "floating":
+            floating[b.mktype] = body_data(rd, floats[b.mktype], parts.pos[parts.slice(b)], lat.dp,
+                                           lat.dim, cd.rhop0, der.massbound)
+    moving_order = [b.mktype for b in parts.blocks if b.kind == "moving"]
+    return Case(name=name, source=source, tree=tree, rd=rd, lat=lat, cdef=cd, derived=der,
+                boundcount=boundcount, fluidcount=fluidcount, program=prog, parts=parts,
+                floating=floating, moving_order=moving_order, motion=motion_el, log_variables=logvars)

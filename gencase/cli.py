@@ -1,0 +1,140 @@
+"""``gencase Case_Def out/Case [-save:<list>] [-dp:<value>] [-h]``: the GenCase command line (spec §10)."""
+from __future__ import annotations
+
+import datetime
+import os
+from pathlib import Path
+
+import numpy as np
+
+from dsph.atomic import write_text
+from dsph.errors import DsphError, cli_entry
+from gencase.case import build_case
+from gencase.output import (OutputSet, case_out_text, case_xml, resolved_parameters, write_bi4,
+                            write_mkcells_vtk, write_particles_vtk, write_shape_vtk)
+
+PROG = "gencase"
+USAGE = """usage: gencase <Case_Def> <out_dir/CaseName> [options]
+
+  <Case_Def>   case definition file, with or without .xml (Case_Def or Case_Def.xml)
+  <out/Case>   output folder and case name: writes out/Case.xml, out/Case.bi4, out/Case.out
+
+options:
+  -h             this help
+  -dp:<float>    replace the dp of <definition>
+  -save:<list>   comma list of +name/-name (bare name = +name) over all, bi, vtkall, vtkbound,
+                 vtkfluid, vtkcells, vtkfreept; default bi,vtkcells,vtkfreept; -save:all = all files.
+                 Case.xml and Case.out are always written.
+"""
+_SAVE_NAMES = ("bi", "vtkall", "vtkbound", "vtkfluid", "vtkcells", "vtkfreept")
+
+
+def parse_save(text: str) -> set[str]:
+    """The set of optional outputs selected by ``-save:`` (spec §10.1)."""
+    chosen = {"bi", "vtkcells", "vtkfreept"}
+    for word in (w.strip() for w in text.split(",")):
+        if not word:
+            continue
+        sign, name = ("-", word[1:]) if word[0] == "-" else ("+", word.lstrip("+"))
+        names = set(_SAVE_NAMES) if name == "all" else {name}
+        if not names <= set(_SAVE_NAMES):
+            raise DsphError(f"unknown -save item '{name}'; expected one of all,{','.join(_SAVE_NAMES)}",
+                            element="-save")
+        chosen = chosen | names if sign == "+" else chosen - names
+    return chosen
+
+
+def find_definition(arg: str) -> Path:
+    """The case definition named ``arg``: as given, with ``.xml``, or with ``_Def.xml`` appended."""
+    for cand in (arg, arg + ".xml", arg + "_Def.xml"):
+        p = Path(cand)
+        if p.is_file():
+            return p
+    raise DsphError("XML file was not found (tried the name as given, with .xml and with _Def.xml)", arg)
+
+
+def _date(source: Path) -> str:
+    # deterministic: SOURCE_DATE_EPOCH if set, else the definition file's modification time
+    t = float(os.environ.get("SOURCE_DATE_EPOCH", source.stat().st_mtime))
+    return datetime.datetime.fromtimestamp(t, datetime.timezone.utc).strftime("%d-%m-%Y %H:%M:%S")
+
+
+@cli_entry(PROG)
+def main(argv: list[str]) -> int:
+    """Run gencase; DsphError for bad input (one line on stderr, exit 1)."""
+    pos, dp, save = [], None, parse_save("")
+    for a in argv:
+        if a in ("-h", "-help", "--help"):
+            print(USAGE, end="")
+            return 0
+        if a.startswith("-dp:"):
+            try:
+                dp = float(a[4:])
+            except ValueError:
+                raise DsphError(f"expected a number after -dp:, not '{a[4:]}'", element="-dp") from None
+            if not np.isfinite(dp) or dp <= 0:
+                raise DsphError(f"dp must be positive, not '{a[4:]}'", element="-dp")
+        elif a.startswith("-save:"):
+            save = parse_save(a[6:])
+        elif a.startswith("-"):
+            raise DsphError(f"unknown option '{a}' (see gencase -h)", element="command line")
+        else:
+            pos.append(a)
+    if len(pos) != 2:
+        raise DsphError("expected <Case_Def> <out_dir/CaseName> (see gencase -h)", element="command line")
+    source = find_definition(pos[0])
+    out = Path(pos[1])
+    if out.name in ("", ".", "..") or out.suffix == ".xml":
+        raise DsphError("the output must be <folder>/<CaseName> without extension", pos[1])
+    case = build_case(source, out.name, dp)
+    model = case_xml(case, _date(source))
+    params = resolved_parameters(model.parameters, str(source))
+    folder = out.parent
+    created = not folder.exists()
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise DsphError(f"cannot create the output folder ({e.strerror})", folder) from None
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise DsphError("the output folder is not writable", folder)
+    files = OutputSet(folder)
+    name = case.name
+    written: list[str] = []
+    try:
+        model.write(files.path(f"{name}.xml"))
+        written.append(f"{name}.xml  case for DualSPHysics: parameters, constants, particle blocks, motion")
+        if "bi" in save:
+            write_bi4(case, files.path(f"{name}.bi4"))
+            written.append(f"{name}.bi4  initial particles (Idp, Posd double, Vel, Rhop)")
+        types = case.parts.type_code()
+        for key, suffix, sel, what in (("vtkall", "All", types >= 0, "all particles"),
+                                       ("vtkbound", "Bound", types < 3, "boundary particles"),
+                                       ("vtkfluid", "Fluid", types == 3, "fluid particles")):
+            if key in save:
+                write_particles_vtk(case, files.path(f"{name}_{suffix}.vtk"), sel)
+                written.append(f"{name}_{suffix}.vtk  {what} (Idp, Vel, Rhop, Type, Mk)")
+        if "vtkcells" in save:
+            write_mkcells_vtk(case, files.path(f"{name}_MkCells.vtk"))
+            written.append(f"{name}_MkCells.vtk  simplified geometry per mk (Mk, Type)")
+        for sf in case.program.shapefiles:
+            for on, suffix, snap in ((sf.actual, "Actual", False), (sf.dp, "Dp", True)):
+                if on:
+                    fname = f"{name}_{sf.name}_{suffix}.vtk"
+                    write_shape_vtk(case, sf.records, files.path(fname), snap)
+                    written.append(f"{fname}  shapes of <shapeout> (Mk, ObjId)")
+        written.append(f"{name}.out  this log")
+        write_text(files.path(f"{name}.out"), case_out_text(case, params, written))
+        files.commit()
+    except BaseException:
+        files.discard()
+        if created:
+            with _suppress():
+                folder.rmdir()
+        raise
+    print(f"{PROG}: {case.parts.n:,} particles -> {folder / name}.xml")
+    return 0
+
+
+def _suppress():
+    import contextlib
+    return contextlib.suppress(OSError)

@@ -1,0 +1,568 @@
+"""The drawing program: ``<commands>`` executed on the lattice (spec gencase-xml.md §5).
+
+Every node holds one label: 0 void, ``mkbound + 1`` for boundary, ``-(mkfluid + 1)`` for fluid.
+Later commands overwrite earlier ones. The state (mk, draw mode, shape mode, transformation
+matrix) follows spec §5.2-5.3.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from lxml import etree
+
+from gencase import shapes
+from gencase.fill import flood, matching
+from gencase.lattice import Lattice
+from gencase.xmlread import Reader, children
+
+# Valid GenCase commands this clone does not implement: a clear error, never silently ignored.
+NOT_SUPPORTED = {
+    "drawfilestl", "drawfileply", "drawfilevtk", "drawfilevtm", "drawfilecsv", "drawbathymetry",
+    "drawwave", "drawtriangles", "drawfigure", "drawtrianglesstrip", "drawtrianglesfan",
+    "setlinebegin", "drawlineto", "setpattern", "setmkbackfluid", "setmkbackbound", "clipboxes",
+    "clipplanes", "redrawnear", "redrawnearbox", "redrawbox", "fillfigure", "fillprism",
+    "setdpctes", "dpctessave", "dpctesload", "dpctesreset", "cellsout", "pointsmkout", "debugout",
+    "rotateadv", "setmknextauto", "newvarstr", "newvarstrcte", "setvarstr", "varssave", "varsload",
+}
+
+
+@dataclass
+class ShapeRecord:
+    """A shape kept for ``shapeout``: its polygons and global mk."""
+
+    polygons: list[np.ndarray]
+    mk: int
+    mkbound: int
+    objid: int
+
+
+@dataclass
+class ShapeFile:
+    """One ``shapeout`` file: name suffix and what goes in it."""
+
+    name: str
+    actual: bool
+    dp: bool
+    records: list[ShapeRecord]
+
+
+@dataclass
+class DrawState:
+    mode: str = "full"
+    kind: str = "void"          # "bound" | "fluid" | "void"
+    mk: int = 0
+    mknext_bound: bool = False
+    mknext_fluid: bool = False
+    boxlimit: str = "inner"
+    shapemode: set[str] = field(default_factory=lambda: {"actual", "bound", "fluid"})
+    matrix: np.ndarray = field(default_factory=lambda: np.eye(4))
+    drawpoints: bool = True
+
+
+def rotation(angle_deg: float, axis: np.ndarray) -> np.ndarray:
+    """4x4 matrix of ``<rotate>``: GenCase turns by -ang in the right-hand sense (spec §5.3).
+
+    With ang=+90: axis z sends +x to -y, axis y sends +x to +z, axis x sends +y to -z.
+    """
+    u = np.asarray(axis, float)
+    u = u / np.linalg.norm(u)
+    a = -math.radians(angle_deg)
+    k = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
+    m = np.eye(4)
+    m[:3, :3] = np.eye(3) + math.sin(a) * k + (1 - math.cos(a)) * (k @ k)
+    return m
+
+
+class Program:
+    """Executes ``<mainlist>`` and holds the labelled grid and everything the outputs need."""
+
+    def __init__(self, rd: Reader, lat: Lattice | None, boundcount: int, fluidcount: int):
+        self.rd = rd
+        self.lat = lat  # None while running <predefinition> (variables only)
+        self.boundcount = boundcount
+        self.fluidcount = fluidcount
+        self.labels = None if lat is None else np.zeros(lat.n, dtype=np.int32)
+        self.st = DrawState()
+        self.lists: dict[str, etree._Element] = {}
+        self.matrix_stack: list[np.ndarray] = []
+        self.mk_stack: list[tuple[str, int]] = []
+        self.recorded: list[ShapeRecord] = []
+        self.shapefiles: list[ShapeFile] = []
+        self.printed: list[str] = []
+        self.noperations = 0
+        self.calling: list[str] = []
+
+    # ------------------------------------------------------------------ running
+    def run(self, commands: etree._Element) -> None:
+        for el in children(commands):
+            if el.tag == "list":
+                name = self.rd.text_value(el, "name")
+                self.lists[name] = el
+            elif el.tag != "mainlist":
+                raise self.rd.error(el, f"element '{el.tag}' is invalid inside <commands>")
+        main = self.rd.child(commands, "mainlist")
+        self.execute(main)
+
+    def execute(self, block: etree._Element) -> None:
+        for el in children(block):
+            self.noperations += 1
+            self.command(el)
+
+    def command(self, el: etree._Element) -> None:
+        tag = el.tag
+        handler = getattr(self, "c_" + tag, None)
+        if handler is not None:
+            handler(el)
+            return
+        if tag in NOT_SUPPORTED:
+            raise self.rd.error(el, "not supported yet")
+        raise self.rd.error(el, f"element '{tag}' is invalid")
+
+    # ------------------------------------------------------------------ variables and flow
+    def _assign(self, el: etree._Element, must_exist: bool) -> None:
+        for name, text in el.attrib.items():
+            if name.startswith("_") or name in ("comment", "units_comment"):
+                continue
+            if must_exist and name not in self.rd.vars.values:
+                raise self.rd.error(el, f"variable '{name}' is not defined")
+            try:
+                v = self.rd.vars.evaluate(text)
+            except Exception as e:
+                raise self.rd.error(el, f"attribute '{name}': {getattr(e, 'message', e)}") from None
+            self.rd.vars.define(name, v)
+
+    def c_newvarcte(self, el):
+        self._assign(el, False)
+
+    c_newvar = c_newvarcte
+
+    def c_setvar(self, el):
+        self._assign(el, True)
+
+    def c_exportvar(self, el):
+        pats = [p.strip() for p in self.rd.text_value(el, "vars").split(",") if p.strip()]
+        self.rd.vars.exported = (self.rd.vars.exported or []) + pats
+
+    def c_delvar(self, el):
+        import fnmatch
+        pats = [p.strip() for p in self.rd.text_value(el, "vars").split(",") if p.strip()]
+        for name in list(self.rd.vars.user):
+            if any(fnmatch.fnmatchcase(name, p) for p in pats):
+                self.rd.vars.user.remove(name)
+                del self.rd.vars.values[name]
+
+    def _condition(self, el) -> bool:
+        cond = el.get("if")
+        if cond is None:
+            return True
+        try:
+            return bool(self.rd.vars.evaluate(cond))
+        except Exception as e:
+            raise self.rd.error(el, f"attribute 'if': {getattr(e, 'message', e)}") from None
+
+    def c_printf(self, el):
+        if self._condition(el):
+            self.printed.append(self.rd.vars.interpolate(self.rd.text_value(el, "text", "")))
+
+    def c_abort(self, el):
+        if self._condition(el):
+            raise self.rd.error(el, "aborted: " + self.rd.vars.interpolate(el.get("text", "")))
+
+    def c_runlist(self, el):
+        name = self.rd.text_value(el, "name")
+        if name not in self.lists:
+            raise self.rd.error(el, f"list '{name}' is not defined")
+        if name in self.calling:
+            raise self.rd.error(el, f"list '{name}' may not call itself")
+        self.calling.append(name)
+        for _ in range(self.rd.integer(el, "times", 1)):
+            self.execute(self.lists[name])
+        self.calling.pop()
+
+    # ------------------------------------------------------------------ drawing state
+    def _setmk(self, el, kind):
+        mk = self.rd.integer(el, "mk")
+        count = self.boundcount if kind == "bound" else self.fluidcount
+        if not 0 <= mk < count:
+            raise self.rd.error(el, f"invalid mk value for the rank set: mk{kind} must be in "
+                                    f"0..{count - 1}, not {mk}")
+        self.st.kind, self.st.mk = kind, mk
+
+    def c_setmkbound(self, el):
+        self._setmk(el, "bound")
+
+    def c_setmkfluid(self, el):
+        self._setmk(el, "fluid")
+
+    def c_setmkvoid(self, el):
+        self.st.kind, self.st.mk = "void", 0
+
+    def c_setmknextbound(self, el):
+        self.st.mknext_bound = self.rd.boolean(el, "next")
+
+    def c_setmknextfluid(self, el):
+        self.st.mknext_fluid = self.rd.boolean(el, "next")
+
+    def c_mksave(self, el):
+        self.mk_stack.append((self.st.kind, self.st.mk))
+
+    def c_mkload(self, el):
+        if not self.mk_stack:
+            raise self.rd.error(el, "no mk saved by <mksave>")
+        self.st.kind, self.st.mk = self.mk_stack.pop()
+
+    def c_setdrawmode(self, el):
+        mode = self.rd.text_value(el, "mode")
+        if mode not in ("full", "solid", "face", "wire"):
+            raise self.rd.error(el, f"mode must be full, solid, face or wire, not '{mode}'")
+        self.st.mode = mode
+
+    def c_setboxlimitmode(self, el):
+        mode = self.rd.text_value(el, "mode")
+        if mode not in ("inner", "full"):
+            raise self.rd.error(el, f"mode must be inner or full, not '{mode}'")
+        self.st.boxlimit = mode
+
+    def c_setshapemode(self, el):
+        words = {w.strip() for w in (el.text or "").split("|") if w.strip()}
+        valid = {"actual", "real", "dp", "all", "bound", "fluid", "void", "null"}
+        bad = words - valid
+        if bad:
+            raise self.rd.error(el, f"shape mode must combine {sorted(valid)}, not '{sorted(bad)[0]}'")
+        words = {"actual" if w == "real" else w for w in words}
+        if "all" in words:
+            words |= {"actual", "dp"}
+        self.st.shapemode = set() if "null" in words else words
+
+    def c_setnormalinvert(self, el):
+        self.rd.boolean(el, "invert")
+
+    def c_setactive(self, el):
+        self.st.drawpoints = self.rd.boolean(el, "drawpoints", self.st.drawpoints)
+
+    def c_setfrdrawmode(self, el):
+        if self.rd.boolean(el, "auto"):
+            raise self.rd.error(el, "free-draw mode (auto=\"true\") not supported yet")
+
+    def c_statesave(self, el):
+        raise self.rd.error(el, "not supported yet")
+
+    c_stateload = c_statesave
+
+    # ------------------------------------------------------------------ transformations
+    def _post(self, m: np.ndarray) -> None:
+        # local composition (OpenGL style): M = M * T_new (spec §5.3)
+        self.st.matrix = self.st.matrix @ m
+
+    def c_move(self, el):
+        m = np.eye(4)
+        m[:3, 3] = self.rd.vec(el, 0.0)
+        self._post(m)
+
+    def c_scale(self, el):
+        m = np.diag(np.append(self.rd.vec(el, 1.0), 1.0))
+        self._post(m)
+
+    def c_rotate(self, el):
+        axis = self.rd.vec(el, 0.0)
+        if not np.any(axis):
+            raise self.rd.error(el, "rotation axis (x,y,z) must not be zero")
+        self._post(rotation(self.rd.num(el, "ang"), axis))
+
+    def c_rotateline(self, el):
+        pts = self._points(el, 2, 2)
+        t1, t2 = np.eye(4), np.eye(4)
+        t1[:3, 3], t2[:3, 3] = pts[0], -pts[0]
+        if not np.any(pts[1] - pts[0]):
+            raise self.rd.error(el, "the two points of the rotation line must differ")
+        self._post(t1 @ rotation(self.rd.num(el, "ang"), pts[1] - pts[0]) @ t2)
+
+    def c_matrixreset(self, el):
+        self.st.matrix = np.eye(4)
+
+    def c_matrixsave(self, el):
+        self.matrix_stack.append(self.st.matrix.copy())
+
+    def c_matrixload(self, el):
+        if not self.matrix_stack:
+            raise self.rd.error(el, "no matrix saved by <matrixsave>")
+        self.st.matrix = self.matrix_stack.pop()
+
+    def world(self, p: np.ndarray) -> np.ndarray:
+        """Apply the current matrix to points (..., 3)."""
+        m = self.st.matrix
+        return p @ m[:3, :3].T + m[:3, 3]
+
+    # ------------------------------------------------------------------ helpers for shapes
+    def _points(self, el, nmin: int, nmax: int | None = None, tag: str = "point") -> np.ndarray:
+        pts = [self.rd.vec(c, 0.0) for c in children(el) if c.tag == tag]
+        if len(pts) < nmin or (nmax is not None and len(pts) > nmax):
+            want = f"{nmin}" if nmax == nmin else f"at least {nmin}" if nmax is None else f"{nmin}..{nmax}"
+            raise self.rd.error(el, f"expected {want} <{tag}> elements, found {len(pts)}")
+        return np.array(pts)
+
+    def _mask(self, el) -> set[int]:
+        text = el.get("mask")
+        if text is None or not text.strip():
+            return set()
+        try:
+            if "|" in text:
+                return {int(t) for t in text.split("|") if t.strip()}
+            bits = int(text)
+        except ValueError:
+            raise self.rd.error(el, f"mask must be a bit mask or face numbers a|b, not '{text}'") from None
+        return {k + 1 for k in range(32) if bits >> k & 1}
+
+    def _layers(self, el) -> list[float]:
+        lay = [c for c in children(el) if c.tag == "layers"]
+        if not lay:
+            return [0.0]
+        text = self.rd.text_value(lay[0], "vdp")
+        if "*" in text:
+            raise self.rd.error(lay[0], "layers with '*' not supported yet")
+        try:
+            return [float(v) for v in text.split(",") if v.strip()]
+        except ValueError:
+            raise self.rd.error(lay[0], f"vdp must be a comma list of numbers, not '{text}'") from None
+
+    def _check_inside(self, el, lo: np.ndarray, hi: np.ndarray) -> None:
+        dmin, dmax = self.lat.pointmin, self.lat.pointmax
+        eps = 1e-9 * self.lat.dp
+        if np.any(hi < dmin - eps) or np.any(lo > dmax + eps):
+            raise self.rd.error(el, "the shape lies wholly outside pointmin/pointmax")
+
+    def _paint(self, el, idx: np.ndarray, polygons: list[np.ndarray] | None) -> None:
+        """Label nodes with the current mk and record the shape; then apply setmknext*."""
+        st = self.st
+        if st.drawpoints and len(idx):
+            if st.kind == "void":
+                value = 0
+            elif st.kind == "bound":
+                value = st.mk + 1
+            else:
+                value = -(st.mk + 1)
+            self.labels[idx[:, 0], idx[:, 1], idx[:, 2]] = value
+        if polygons is not None and st.kind in st.shapemode and ({"actual", "dp"} & st.shapemode):
+            mk = st.mk + (self.fluidcount + 1 if st.kind == "bound" else 1)
+            self.recorded.append(ShapeRecord(polygons, mk, st.mk, len(self.recorded)))
+        if st.kind == "bound" and st.mknext_bound or st.kind == "fluid" and st.mknext_fluid:
+            st.mk += 1
+
+    def _shape(self, el, shape: shapes.Shape) -> None:
+        lo, hi = shape.bbox()
+        self._check_inside(el, lo, hi)
+        idx = shapes.select_nodes(self.lat, shape, self.st.mode, self._mask(el))
+        self._paint(el, idx, shape.polygons())
+
+    # ------------------------------------------------------------------ shapes
+    def c_drawpoint(self, el):
+        p = self.world(self.rd.vec(el, 0.0)[None, :])
+        self._points_nodes(el, p)
+
+    def c_drawpoints(self, el):
+        self._points_nodes(el, self.world(self._points(el, 1)))
+
+    def _points_nodes(self, el, p):
+        self._check_inside(el, p.min(axis=0), p.max(axis=0))
+        idx = self.lat.snap(p)
+        ok = np.all((idx >= 0) & (idx < np.array(self.lat.n)), axis=1)
+        self._paint(el, np.unique(idx[ok], axis=0), None)
+
+    def c_drawline(self, el):
+        self._shape(el, shapes.Mesh([self.world(self._points(el, 2, 2))], closed=False))
+
+    def c_drawlines(self, el):
+        p = self.world(self._points(el, 2))
+        self._shape(el, shapes.Mesh([p[k:k + 2] for k in range(len(p) - 1)], closed=False))
+
+    def c_drawtriangle(self, el):
+        self._shape(el, shapes.Mesh([self.world(self._points(el, 3, 3))], closed=False))
+
+    def c_drawquadri(self, el):
+        self._shape(el, shapes.Mesh([self.world(self._points(el, 4, 4))], closed=False))
+
+    def c_drawpolygon(self, el):
+        self._shape(el, shapes.Mesh([self.world(self._points(el, 3))], closed=False))
+
+    def c_drawprism(self, el):
+        p = self._points(el, 6)
+        if len(p) % 2:
+            raise self.rd.error(el, f"expected an even number of <point> (two caps), found {len(p)}")
+        self._shape(el, shapes.prism(self.world(p)))
+
+    def c_drawpyramid(self, el):
+        self._shape(el, shapes.pyramid(self.world(self._points(el, 4))))
+
+    def c_drawbeach(self, el):
+        p = self._points(el, 2)
+        ylo, yhi = self.lat.pointmin[1] - self.lat.dp, self.lat.pointmax[1] + self.lat.dp
+        a = p.copy()
+        b = p.copy()
+        a[:, 1], b[:, 1] = ylo, yhi
+        self._shape(el, shapes.prism(self.world(np.concatenate([a, b]))))
+
+    def c_drawextrude(self, el):
+        p = self.world(self._points(el, 2))
+        ext = self.rd.child(el, "extrude")
+        v = self.st.matrix[:3, :3] @ self.rd.vec(ext, 0.0)
+        if self._layers(el) != [0.0]:
+            raise self.rd.error(el, "layers in drawextrude not supported yet")
+        if self.rd.boolean(el, "closed", False):
+            if len(p) < 3:
+                raise self.rd.error(el, "a closed extrusion needs at least 3 points")
+            self._shape(el, shapes.prism(np.concatenate([p, p + v])))
+        else:
+            faces = [np.array([p[k], p[k + 1], p[k + 1] + v, p[k] + v]) for k in range(len(p) - 1)]
+            self._shape(el, shapes.Mesh(faces, closed=False))
+
+    def c_drawcylinder(self, el):
+        p = self.world(self._points(el, 2, 2))
+        r = self.rd.num(el, "radius")
+        if r <= 0:
+            raise self.rd.error(el, f"radius must be positive, not {r:g}")
+        if not np.any(p[1] - p[0]):
+            raise self.rd.error(el, "the two points of the cylinder must differ")
+        for v in self._layers(el):
+            d = v * self.lat.dp
+            u = (p[1] - p[0]) / np.linalg.norm(p[1] - p[0])
+            self._shape(el, shapes.Cylinder(p[0] - d * u, p[1] + d * u, r + d))
+
+    def c_drawsphere(self, el):
+        c = self.world(self._points(el, 1, 1))[0]
+        r = self.rd.num(el, "radius")
+        if r <= 0:
+            raise self.rd.error(el, f"radius must be positive, not {r:g}")
+        for v in self._layers(el):
+            self._shape(el, shapes.Ellipsoid(c, np.full(3, r + v * self.lat.dp)))
+
+    def c_drawellipsoid(self, el):
+        c = self.world(self._points(el, 1, 1))[0]
+        rad = self.rd.child_vec(el, "radius")
+        if np.any(rad <= 0):
+            raise self.rd.error(el, "the radii of the ellipsoid must be positive")
+        self._shape(el, shapes.Ellipsoid(c, rad))
+
+    def _box_corners(self, el) -> tuple[np.ndarray, np.ndarray]:
+        p = self.rd.child_vec(el, "point", 0.0)
+        size = [c for c in children(el) if c.tag == "size"]
+        end = [c for c in children(el) if c.tag == "endpoint"]
+        if size:
+            q = p + self.rd.vec(size[0], 0.0)
+        elif end:
+            q = self.rd.vec(end[0], 0.0)
+        else:
+            raise self.rd.error(el, "some element is missing 'size' or 'endpoint'")
+        return p, q
+
+    def _faces(self, el) -> set[str] | None:
+        bf = self.rd.child(el, "boxfill")
+        words = {w.strip() for w in (bf.text or "").split("|") if w.strip()}
+        if words == {"solid"}:
+            return None
+        if "all" in words:
+            words = (words - {"all"}) | set(shapes.BOX_FACES)
+        bad = words - set(shapes.BOX_FACES)
+        if bad or not words:
+            raise self.rd.error(bf, "boxfill must be solid or faces bottom|top|left|right|front|back|all, "
+                                    f"not '{(bf.text or '').strip()}'")
+        return words
+
+    def c_drawbox(self, el):
+        faces = self._faces(el)
+        p, q = self._box_corners(el)
+        lo0, hi0 = np.minimum(p, q), np.maximum(p, q)
+        m = self.st.matrix[:3, :3]
+        for v in self._layers(el):
+            lo, hi = lo0.copy(), hi0.copy()
+            d = v * self.lat.dp
+            # layers grow the box outwards only on the sides whose face is drawn (spec §5.5)
+            for k, name in enumerate(shapes.BOX_FACES):
+                if faces is None or name in faces:
+                    if k % 2:
+                        hi[k // 2] += d
+                    else:
+                        lo[k // 2] -= d
+            w = self.world(shapes.box_corners(lo, hi))
+            cube = shapes.BOX_QUADS
+            names = shapes.BOX_FACES
+            polys = [w[c] for c, n in zip(cube, names) if faces is None or n in faces]
+            self._check_inside(el, w.min(axis=0), w.max(axis=0))
+            if np.count_nonzero(m - np.diag(np.diag(m))) == 0:
+                idx = shapes.box_nodes(self.lat, w.min(axis=0), w.max(axis=0), faces, self.st.mode)
+                self._paint(el, idx, polys)
+            else:
+                mesh = shapes.Mesh([w[c] for c in cube], closed=True)
+                hidden = set() if faces is None else {i + 1 for i, n in enumerate(names) if n not in faces}
+                mode = self.st.mode if faces is None else ("face" if self.st.mode != "wire" else "wire")
+                idx = shapes.select_nodes(self.lat, mesh, mode, hidden)
+                self._paint(el, idx, polys)
+
+    # ------------------------------------------------------------------ filling and relabelling
+    def _modefill(self, el) -> set[str]:
+        mf = self.rd.child(el, "modefill", required=False)
+        text = "void" if mf is None else (mf.text or "")
+        words = {w.strip() for w in text.split("|") if w.strip()}
+        bad = words - {"void", "fluid", "bound", "border"}
+        if bad or not words:
+            raise self.rd.error(mf if mf is not None else el,
+                                f"modefill must combine void|fluid|bound, not '{text.strip()}'")
+        if "border" in words:
+            raise self.rd.error(mf, "modefill 'border' not supported yet")
+        return words
+
+    def _fill(self, el, region: np.ndarray) -> None:
+        seed_p = self.world(self.rd.vec(el, 0.0)[None, :])[0]
+        seed = self.lat.snap(seed_p)
+        if np.any(seed < 0) or np.any(seed >= np.array(self.lat.n)):
+            raise self.rd.error(el, "the seed point lies outside pointmin/pointmax")
+        allowed = region & matching(self.labels, self._modefill(el))
+        filled = flood(allowed, tuple(int(s) for s in seed))
+        self._paint(el, np.argwhere(filled), None)
+
+    def c_fillbox(self, el):
+        p, q = self._box_corners(el)
+        w = self.world(np.array([p, q]))
+        lo, hi = w.min(axis=0), w.max(axis=0)
+        ilo, ihi = self.lat.snap(lo), self.lat.snap(hi)
+        if self.st.boxlimit == "inner":
+            ilo, ihi = ilo + 1, ihi - 1
+            if self.lat.twod:
+                ilo[1], ihi[1] = 0, 0
+        ilo, ihi = self.lat.clip(ilo, ihi)
+        region = np.zeros(self.lat.n, bool)
+        if np.all(ihi >= ilo):
+            region[ilo[0]:ihi[0] + 1, ilo[1]:ihi[1] + 1, ilo[2]:ihi[2] + 1] = True
+        self._fill(el, region)
+
+    def c_fillpoint(self, el):
+        self._fill(el, np.ones(self.lat.n, bool))
+
+    c_fillvoidpoint = c_fillpoint
+
+    def c_redraw(self, el):
+        """Relabel existing particles (those of ``mkbound=``/``mkfluid=`` if given) with the current mk."""
+        if el.get("mkbound") is not None:
+            src = self.labels == self.rd.integer(el, "mkbound") + 1
+        elif el.get("mkfluid") is not None:
+            src = self.labels == -(self.rd.integer(el, "mkfluid") + 1)
+        else:
+            src = self.labels != 0
+        self._paint(el, np.argwhere(src), None)
+
+    def c_resetdraw(self, el):
+        self.labels[:] = 0
+        self.recorded = []
+
+    # ------------------------------------------------------------------ shape files
+    def c_shapeout(self, el):
+        name = self.rd.text_value(el, "file", "")
+        fmt = el.get("format", "vtk").lower()
+        if fmt != "vtk":
+            raise self.rd.error(el, f"shapeout format '{fmt}' not supported yet")
+        if self.recorded:
+            self.shapefiles.append(ShapeFile(name, "actual" in self.st.shapemode,
+                                             "dp" in self.st.shapemode, list(self.recorded)))
+        if self.rd.boolean(el, "reset", False):
+            self.recorded = []

@@ -1,0 +1,367 @@
+"""The files GenCase writes: Case.xml, Case.bi4, Case.out and VTK (spec gencase-xml.md §9-10).
+
+Every file is first written under a temporary name in the output folder; only when all of them
+are complete are they renamed onto their final names (:class:`OutputSet`), so a failed run leaves
+nothing behind.
+"""
+from __future__ import annotations
+
+import contextlib
+import fnmatch
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import vtk
+from lxml import etree
+from vtk.util.numpy_support import numpy_to_vtk
+
+from dsph import parameters as prm
+from dsph.casexml import CaseXml, Constants, ParameterItem, ParticleBlock
+from dsph.errors import DsphError
+from dsph.files import CaseHeader, write_case_bi4
+from gencase import shapes
+from gencase.case import Case
+from gencase.motion import evaluate_tree, output_motion
+from gencase.particles import KINDS
+from gencase.shapes import box_corners
+from gencase.xmlread import children
+
+APP_NAME = "pydsph gencase v0.1.0 (GenCase v5.4.354.01 clone)"
+_DOMAIN_COMMENTS = {
+    "simulationdomain": {"comment": "Defines domain of simulation (default=Uses minimum and maximum "
+                                    "position of the generated particles)"},
+    "posmin": {"comment": "e.g.: x=0.5, y=default-1, z=default-10%"},
+}
+
+
+class OutputSet:
+    """Temporary files in the output folder, renamed together by :meth:`commit`."""
+
+    def __init__(self, folder: Path):
+        self.folder = folder
+        self.pending: list[tuple[Path, Path]] = []
+
+    def path(self, name: str) -> Path:
+        """A fresh temporary path that will become ``folder/name``."""
+        fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=self.folder)
+        os.close(fd)
+        self.pending.append((Path(tmp), self.folder / name))
+        return Path(tmp)
+
+    def commit(self) -> list[Path]:
+        umask = os.umask(0)
+        os.umask(umask)
+        for tmp, final in self.pending:
+            os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; final files get the usual mode
+            os.replace(tmp, final)
+        return [final for _, final in self.pending]
+
+    def discard(self) -> None:
+        for tmp, _ in self.pending:
+            with contextlib.suppress(FileNotFoundError):
+                tmp.unlink()
+
+
+# ---------------------------------------------------------------------------------------------- Case.xml
+
+def _parameters(case: Case, params: etree._Element | None
+                ) -> tuple[list[ParameterItem], prm.SimulationDomain | None]:
+    """``<parameter>`` items copied (``#`` evaluated, deprecated keys tagged) and the domain rule."""
+    rd = case.rd
+    items: list[ParameterItem] = []
+    domain = None
+    if params is None:
+        raise DsphError("some element is missing 'parameters'", case.source, None, "execution")
+    for el in children(params):
+        if el.tag == "simulationdomain":
+            lims = []
+            for tag, is_max in (("posmin", False), ("posmax", True)):
+                c = rd.child(el, tag, required=False)
+                lims.append(tuple(prm.DomainLimit.parse(("default" if c is None else c.get(a, "default")),
+                                                        is_max, file=str(case.source),
+                                                        line=None if c is None else c.sourceline,
+                                                        element=tag) for a in "xyz"))
+            domain = prm.SimulationDomain(lims[0], lims[1])
+            continue
+        if el.tag != "parameter":
+            raise rd.error(el, f"element '{el.tag}' is invalid inside <parameters>")
+        key = rd.text_value(el, "key")
+        value = rd.text_value(el, "value")
+        if value.strip().startswith("#"):
+            value = f"{rd.expr(el, 'value', value):g}"
+        active = rd.boolean(el, "active", True)
+        p = prm.PARAMETERS.get(key)
+        comment = el.get("comment")
+        if p is not None and active:
+            p.parse(value, file=str(case.source), line=el.sourceline, element=f'parameter key="{key}"')
+        if p is not None and p.deprecated:
+            comment = "**DEPRECATED** " + (comment or "")
+        items.append(ParameterItem(key, value, active, comment, el.get("units_comment"), el.sourceline))
+    given = {it.key for it in items if it.active}
+    for key, p in prm.PARAMETERS.items():
+        if p.required and key not in given:
+            raise case.rd.error(params, f"required parameter '{key}' is missing ({p.meaning})")
+    return items, domain
+
+
+def resolved_parameters(items: list[ParameterItem], file: str) -> dict:
+    """Defaults < the case's parameters (for the log); values validated by dsph.parameters."""
+    return prm.resolve({it.key: it.value for it in items if it.active}, file=file)
+
+
+def _uservars(case: Case) -> etree._Element:
+    """``<uservars>``: the exported variables by name, or VResId + every user variable."""
+    v = case.rd.vars
+    el = etree.Element("uservars")
+    if v.exported is None:
+        names = ["VResId"] + list(v.user)
+    else:
+        names = []
+        for pat in v.exported:
+            if pat.startswith("-"):
+                names = [n for n in names if not fnmatch.fnmatchcase(n, pat[1:])]
+            else:
+                names += [n for n in v.user if fnmatch.fnmatchcase(n, pat) and n not in names]
+    for name in sorted(set(names)):
+        value = v.values[name]
+        if not isinstance(value, str):
+            etree.SubElement(el, "varnum", name=name, value=f"{value:g}")
+    return el
+
+
+def _vtkout(case: Case) -> etree._Element:
+    el = etree.Element("vtkout", mkboundfirst=str(case.mkboundfirst), mkfluidfirst=str(case.mkfluidfirst))
+    for sf in case.program.shapefiles:
+        recs = {(r.mk, r.mkbound) for r in sf.records}
+        for suffix, on in (("Actual", sf.actual), ("Dp", sf.dp)):
+            if on:
+                mks = sorted({m for m, _ in recs})
+                bmks = sorted({b for m, b in recs if m >= case.mkboundfirst})
+                etree.SubElement(el, "vtkfile", name=f"{case.name}_{sf.name}_{suffix}.vtk",
+                                 mk=",".join(map(str, mks)), mkbound=",".join(map(str, bmks)))
+    return el
+
+
+def case_xml(case: Case, date: str) -> CaseXml:
+    """The Case.xml model of the generated case (spec §9)."""
+    root = case.tree.getroot()
+    der, cd, lat, parts = case.derived, case.cdef, case.lat, case.parts
+    execution = case.rd.child(root, "execution", required=True)
+    items, domain = _parameters(case, case.rd.child(execution, "parameters", required=False))
+    special = case.rd.child(execution, "special", required=False)
+    for c in children(execution):
+        if c.tag not in ("special", "parameters"):
+            raise case.rd.error(c, f"element '{c.tag}' is invalid inside <execution>")
+    constants = Constants(data2d=lat.twod, gravity=tuple(float(g) for g in cd.gravity),
+                          cflnumber=cd.cflnumber, gamma=cd.gamma, rhop0=cd.rhop0, dp=lat.dp, h=der.h,
+                          b=der.b, massbound=der.massbound, massfluid=der.massfluid,
+                          data2dposy=float(lat.origin[1]) if lat.twod else None, eps=cd.eps)
+    blocks = []
+    for b in parts.blocks:
+        ref = case.moving_order.index(b.mktype) if b.kind == "moving" else None
+        blocks.append(ParticleBlock(kind=b.kind, mktype=b.mktype, mk=b.mk, begin=b.begin, count=b.count,
+                                    refmotion=ref,
+                                    floating=case.floating.get(b.mktype) if b.kind == "floating" else None))
+    comments = [c.text for c in root.itersiblings(preceding=True) if isinstance(c, etree._Comment)][::-1]
+    box = (tuple(float(v) for v in parts.pos.min(axis=0)), tuple(float(v) for v in parts.pos.max(axis=0)))
+    return CaseXml(constants=constants, blocks=blocks, mkboundfirst=case.mkboundfirst,
+                   mkfluidfirst=case.mkfluidfirst, parameters=items, domain=domain, particle_box=box,
+                   casedef=case.rd.child(root, "casedef"),
+                   special=None if special is None else evaluate_tree(case.rd, special),
+                   uservars=_uservars(case), motion=output_motion(case.rd, case.motion, case.moving_order),
+                   vtkout=_vtkout(case), app=APP_NAME, date=date, comments=comments,
+                   domain_attrs=_DOMAIN_COMMENTS if domain is not None else {}, file=str(case.source))
+
+
+# ---------------------------------------------------------------------------------------------- Case.bi4
+
+def case_header(case: Case) -> CaseHeader:
+    """Root values of Case.bi4 as GenCase writes them (bi4-and-tools.md §2.1)."""
+    p, der, lat = case.parts, case.derived, case.lat
+    return CaseHeader(app_name=APP_NAME, case_name=case.name, data2d=lat.twod,
+                      data2d_posy=float(lat.origin[1]) if lat.twod else 0.0,
+                      case_np=p.n, case_nfixed=p.count("fixed"), case_nmoving=p.count("moving"),
+                      case_nfloat=p.count("floating"), case_nfluid=p.count("fluid"),
+                      case_pos_min=tuple(float(v) for v in p.pos.min(axis=0)),
+                      case_pos_max=tuple(float(v) for v in p.pos.max(axis=0)),
+                      dp=lat.dp, h=der.h, b=der.b, rhop0=case.cdef.rhop0, gamma=case.cdef.gamma,
+                      massbound=der.massbound, massfluid=der.massfluid)
+
+
+def write_bi4(case: Case, path: Path) -> None:
+    p = case.parts
+    write_case_bi4(path, case_header(case), np.arange(p.n, dtype=np.uint32), p.pos, p.vel, p.rhop)
+
+
+# ---------------------------------------------------------------------------------------------- VTK
+
+def _write_polydata(poly: vtk.vtkPolyData, path: Path) -> None:
+    w = vtk.vtkPolyDataWriter()
+    w.SetFileName(str(path))
+    w.SetInputData(poly)
+    w.SetFileTypeToBinary()
+    if not w.Write():
+        raise DsphError("cannot write the VTK file", path)
+
+
+def _array(values: np.ndarray, name: str, vtk_type: int) -> vtk.vtkDataArray:
+    a = numpy_to_vtk(np.ascontiguousarray(values), deep=True, array_type=vtk_type)
+    a.SetName(name)
+    return a
+
+
+def write_particles_vtk(case: Case, path: Path, select: np.ndarray) -> None:
+    """Legacy binary POLYDATA: points + Idp (scalars), Vel, Rhop, Type, Mk (as GenCase's _All.vtk)."""
+    p = case.parts
+    ids = np.nonzero(select)[0]
+    poly = vtk.vtkPolyData()
+    pts = vtk.vtkPoints()
+    pts.SetData(_array(p.pos[ids].astype(np.float32), "Points", vtk.VTK_FLOAT))
+    poly.SetPoints(pts)
+    verts = vtk.vtkCellArray()
+    conn = numpy_to_vtk(np.arange(len(ids), dtype=np.int64), deep=True, array_type=vtk.VTK_ID_TYPE)
+    offs = numpy_to_vtk(np.arange(len(ids) + 1, dtype=np.int64), deep=True, array_type=vtk.VTK_ID_TYPE)
+    verts.SetData(offs, conn)
+    poly.SetVerts(verts)
+    pd = poly.GetPointData()
+    pd.SetScalars(_array(ids.astype(np.uint32), "Idp", vtk.VTK_UNSIGNED_INT))
+    pd.AddArray(_array(p.vel[ids], "Vel", vtk.VTK_FLOAT))
+    pd.AddArray(_array(p.rhop[ids], "Rhop", vtk.VTK_FLOAT))
+    pd.AddArray(_array(p.type_code()[ids], "Type", vtk.VTK_UNSIGNED_CHAR))
+    pd.AddArray(_array(p.mk()[ids].astype(np.uint8), "Mk", vtk.VTK_UNSIGNED_CHAR))
+    _write_polydata(poly, path)
+
+
+def _polygons_polydata(polys: list[np.ndarray],
+                       cell_arrays: dict[str, tuple[np.ndarray, int]]) -> vtk.vtkPolyData:
+    poly = vtk.vtkPolyData()
+    pts = np.concatenate(polys) if polys else np.empty((0, 3))
+    vp = vtk.vtkPoints()
+    vp.SetData(_array(pts.astype(np.float32), "Points", vtk.VTK_FLOAT))
+    poly.SetPoints(vp)
+    sizes = np.array([len(q) for q in polys], dtype=np.int64)
+    offs = np.concatenate([[0], np.cumsum(sizes)])
+    cells = vtk.vtkCellArray()
+    cells.SetData(numpy_to_vtk(offs, deep=True, array_type=vtk.VTK_ID_TYPE),
+                  numpy_to_vtk(np.arange(len(pts), dtype=np.int64), deep=True, array_type=vtk.VTK_ID_TYPE))
+    poly.SetPolys(cells)
+    for name, (vals, t) in cell_arrays.items():
+        poly.GetCellData().AddArray(_array(vals, name, t))
+    return poly
+
+
+def write_mkcells_vtk(case: Case, path: Path) -> None:
+    """Simplified geometry: one rectangle (2-D) / box (3-D) per vertical run of nodes of one label."""
+    lab, lat = case.program.labels, case.lat
+    polys, mks, types = [], [], []
+    kinds = {b.mk: KINDS.index(b.kind) for b in case.parts.blocks}
+    nz = lab.shape[2]
+    change = np.ones(lab.shape[:2] + (nz + 1,), bool)
+    change[:, :, 1:nz] = lab[:, :, 1:] != lab[:, :, :-1]
+    h = lat.dp / 2
+    for ix, iy in zip(*np.nonzero(np.any(lab != 0, axis=2))):
+        starts = np.nonzero(change[ix, iy])[0]
+        for a, b in zip(starts[:-1], starts[1:]):
+            v = lab[ix, iy, a]
+            if v == 0:
+                continue
+            lo = lat.coords(np.array([ix, iy, a])) - h
+            hi = lat.coords(np.array([ix, iy, b - 1])) + h
+            mk = int(v) - 1 + case.mkboundfirst if v > 0 else -int(v) - 1 + case.mkfluidfirst
+            if lat.twod:
+                lo[1] = hi[1] = lat.origin[1]
+                faces = [box_corners(lo, hi)[shapes.BOX_QUADS[2]]]  # the x-z rectangle
+            else:
+                c = box_corners(lo, hi)
+                faces = [c[q] for q in shapes.BOX_QUADS]
+            polys += faces
+            mks += [mk] * len(faces)
+            types += [kinds[mk]] * len(faces)
+    _write_polydata(_polygons_polydata(polys, {"Mk": (np.array(mks, np.uint16), vtk.VTK_UNSIGNED_SHORT),
+                                               "Type": (np.array(types, np.uint8), vtk.VTK_UNSIGNED_CHAR)}),
+                    path)
+
+
+def write_shape_vtk(case: Case, records, path: Path, snap: bool) -> None:
+    """``shapeout``: polygons with cell data Mk and ObjId; ``snap`` moves vertices to nodes (_Dp)."""
+    polys, mks, objs = [], [], []
+    for r in records:
+        for q in r.polygons:
+            polys.append(case.lat.coords(case.lat.snap(q)) if snap else q)
+            mks.append(r.mk)
+            objs.append(r.objid)
+    _write_polydata(_polygons_polydata(polys, {"Mk": (np.array(mks, np.int32), vtk.VTK_INT),
+                                               "ObjId": (np.array(objs, np.int32), vtk.VTK_INT)}), path)
+
+
+# ---------------------------------------------------------------------------------------------- Case.out
+
+def case_out_text(case: Case, params: dict, written: list[str]) -> str:
+    """The log: variables, domain, derived constants with their formulas, blocks, files."""
+    lat, der, cd, p = case.lat, case.derived, case.cdef, case.parts
+    L = [APP_NAME, "=" * len(APP_NAME), "", f"Case definition: {case.source}", "",
+         f"List of available variables: {case.log_variables}", ""]
+    if lat.pointref is not None:
+        L.append(f"Reference position: ({lat.pointref[0]:g},{lat.pointref[1]:g},{lat.pointref[2]:g})")
+    o, n = lat.origin, lat.n
+    far = o + (np.array(n) - 1) * lat.dp
+    L += [f"Case limits: ({o[0]:g},{o[1]:g},{o[2]:g}) - ({lat.pointmax[0]:g},{lat.pointmax[1]:g},"
+          f"{lat.pointmax[2]:g})",
+          f"Distance between points (Dp): {lat.dp:g}",
+          f"Case domain: (0,0,0)-({n[0] - 1},{n[1] - 1},{n[2] - 1})  nodes ({o[0]:g},{o[1]:g},{o[2]:g}) to "
+          f"({far[0]:g},{far[1]:g},{far[2]:g})",
+          f"Domain points: {n[0]} x {n[1]} x {n[2]} = {n[0] * n[1] * n[2]:,}",
+          f"Dimension: {'2-D (plane y=%g)' % o[1] if lat.twod else '3-D'}", ""]
+    L += case.program.printed
+    L += ["", "List of Points:"]
+    for kind in KINDS:
+        for b in p.blocks:
+            if b.kind == kind:
+                tag = "mkfluid" if kind == "fluid" else "mkbound"
+                L.append(f"  block {kind:8s} mk {b.mk:3d} ({tag} {b.mktype:3d}): {b.count:8d}  "
+                         f"id:({b.begin}-{b.begin + b.count - 1})")
+    counts = {k: p.count(k) for k in KINDS}
+    L += ["", f"Total particles: {p.n:,} (bound={p.n - counts['fluid']} (fx={counts['fixed']} "
+              f"mv={counts['moving']} ft={counts['floating']}) fluid={counts['fluid']})", ""]
+    g = cd.g
+    L += [f"Maximum depth: {der.depth:g} {der.depth_how}",
+          "Speed of system: " + (f"{der.speedsystem:g} (fixed)" if der.speedsystem_fixed else
+                                 f"{der.speedsystem:g} = sqrt(g*depth) (automatic)")]
+    if der.speedsound_fixed:
+        L.append(f"Speed of sound: {der.cs0:g} (fixed)")
+    else:
+        L += ["Speed of sound: max(coefsound*speedsystem,10*sqrt(g*depth))",
+              f"Speed of sound: {der.cs0:g} max({cd.coefsound * der.speedsystem:g},{der.cs0_floor:g})"]
+    if not cd.h.auto:
+        hhow = "fixed"
+    elif cd.hdp is not None:
+        hhow = f"hdp*dp, hdp={cd.hdp:g}"
+    else:
+        hhow = f"coefh*sqrt({lat.dim}*dp^2), coefh={cd.coefh:g}"
+    L += [f"g = |gravity|: {g:g}",
+          f"H: {der.h:.11g} ({hhow}; hdp={der.h / lat.dp:.6f})",
+          f"B: {der.b:.11g} " + ("(fixed)" if not cd.b.auto else f"= cs0^2*rhop0/gamma, rhop0={cd.rhop0:g}, "
+                                                               f"gamma={cd.gamma:g}"),
+          f"MassBound: {der.massbound:.11g} " + ("(fixed)" if not cd.massbound.auto else
+                                                 f"= rhop0*dp^{lat.dim}" + (
+                                                     "/2 (lattice 2)" if cd.lattice_bound == 2 else "")),
+          f"MassFluid: {der.massfluid:.11g} " + ("(fixed)" if not cd.massfluid.auto else
+                                                 f"= rhop0*dp^{lat.dim}" + (
+                                                     "/2 (lattice 2)" if cd.lattice_fluid == 2 else "")),
+          "Initial fluid density: " + {1: "rhop0 (rhopgradient 1)",
+                                       2: "rhop0*(1+rhop0*g*d/B)^(1/gamma), d = depth in the water column "
+                                          "(rhopgradient 2)",
+                                       3: "rhop0*(1+rhop0*g*d/B)^(1/gamma), d = depth below the highest "
+                                          "fluid particle (rhopgradient 3)"}[cd.rhopgradient], ""]
+    for mk, f in sorted(case.floating.items()):
+        L.append(f"Floating mkbound {mk}: massbody={f.massbody:g} masspart={f.masspart:g} "
+                 f"center=({f.center[0]:g},{f.center[1]:g},{f.center[2]:g}) "
+                 f"inertia diag=({f.inertia[0, 0]:g},{f.inertia[1, 1]:g},{f.inertia[2, 2]:g})")
+    L += ["", "Execution parameters (defaults applied):"]
+    L += [f"  {k}={v}" for k, v in params.items()]
+    lo, hi = p.pos.min(axis=0), p.pos.max(axis=0)
+    L += ["", "Particle limits:"] + [f"  {a} range: {lo[i]:g} to {hi[i]:g} [m]" for i, a in enumerate("XYZ")]
+    L += ["", "Files written:"] + [f"  {w}" for w in written]
+    return "\n".join(L) + "\n"
