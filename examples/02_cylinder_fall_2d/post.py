@@ -5,8 +5,8 @@
                                       PREFIX_errors.csv
 
 Penetration/D of the body centre (FloatingInfo, every PART) against t sqrt(g/D), t from the contact
-of the lowest point with the still-water level; references: Greenhow & Lin (1983) experiment, BEM
-and delta+SPH curves shown by Sun et al. (2018).
+of the undisturbed free fall (lowest point at the still-water level); references: Greenhow & Lin
+(1983) experiment, BEM and delta+SPH curves shown by Sun et al. (2018).
 """
 from __future__ import annotations
 
@@ -18,8 +18,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from common import analysis, plots  # noqa: E402
 from dsph.errors import cli_entry  # noqa: E402
 
-NOTES = ["penetration = (z_c(t0) - z_c)/D of the FloatingInfo centre; t0 = lowest point at the still-water"
-         " level (linear interpolation between PARTs); errors against the Greenhow & Lin experimental"
+NOTES = ["penetration = (z_c(t0) - z_c)/D of the FloatingInfo centre; t0 = sqrt(2 (drop - r)/g), contact of"
+         " the undisturbed free fall; t_cross = simulated crossing of the still-water level;"
+         " errors against the Greenhow & Lin experimental"
          " points inside the simulated range, in units of D"]
 
 
@@ -46,7 +47,8 @@ def main(argv: list[str]) -> int:
         print(plots.penetration(runs, f"{a.prefix}_penetration.png"))
         print(plots.save_table(rows, f"{a.prefix}_errors.csv", NOTES))
     for r in rows:
-        print(f"{r['case']} dp {r['dp_m']:g}: contact at {r['t_contact_s']:.4f} s, RMS error "
+        print(f"{r['case']} dp {r['dp_m']:g}: contact at {r['t_contact_s']:.4f} s (simulated crossing "
+              f"{r['t_cross_s']:.4f} s), RMS error "
               f"{r['rms_err_D']:.3f} D, max {r['max_err_D']:.3f} D over {r['n_exp_points']} points")
     return 0
 

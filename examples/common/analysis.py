@@ -111,14 +111,17 @@ def wedge_summary(df: pd.DataFrame, p: dict) -> dict:
 def fall_penetration(run: str | Path, mk: int = 60) -> tuple[pd.DataFrame, dict]:
     """Penetration/D of the floating cylinder's centre against t*sqrt(g/D) from FloatingInfo.
 
-    Reads ``csv/FloatingMotion_mk<mk>.csv``; columns ``time``, ``tstar``, ``pen``; the contact time
-    is stored as ``p["t_contact"]``.
+    Reads ``csv/FloatingMotion_mk<mk>.csv``; columns ``time``, ``tstar``, ``pen``. t = 0 at the
+    contact of the undisturbed free fall (``p["t_contact"]``, as in the experiment); the time at
+    which the simulated body actually crosses the still-water level is ``p["t_cross"]``.
     """
     p = run_params(run)
     f = casedata.read_dsph_csv(Path(run) / "csv" / f"FloatingMotion_mk{mk}.csv")
-    tstar, pen, t0 = slamming.penetration(f["time"].to_numpy(float), f["center.z"].to_numpy(float),
-                                          p["depth"], p["cylR"], abs(p["gravity_z"]))
-    p["t_contact"] = t0
+    g = abs(p["gravity_z"])
+    t, zc = f["time"].to_numpy(float), f["center.z"].to_numpy(float)
+    p["t_contact"] = slamming.free_fall_contact_time(p["drop"], p["cylR"], g)
+    p["t_cross"] = slamming.crossing_time(t, zc - p["cylR"], p["depth"])
+    tstar, pen = slamming.penetration(t, zc, p["depth"], p["cylR"], p["t_contact"], g)
     return pd.DataFrame({"time": f["time"], "tstar": tstar, "pen": pen}), p
 
 
@@ -126,10 +129,9 @@ def fall_summary(df: pd.DataFrame, p: dict) -> dict:
     """Contact time and RMS/max error of the penetration against the Greenhow & Lin experiment."""
     case = "HB" if p["rhoBody"] < 750 else "NB"
     exp = casedata.read_ref(f"greenhow_lin_1983_{case}_experimental_sun2018")
-    after = df["tstar"] >= 0
-    err = slamming.deviations_at(df.loc[after, "tstar"], df.loc[after, "pen"],
-                                 exp["t_sqrt_g_over_D"], exp["penetration_over_D"])
+    err = slamming.deviations_at(df["tstar"], df["pen"], exp["t_sqrt_g_over_D"], exp["penetration_over_D"])
     return {"case": case, "rho_body": p["rhoBody"], "dp_m": p["dp"], "t_contact_s": p["t_contact"],
+            "t_cross_s": p["t_cross"],
             "n_exp_points": int(len(err)),
             "rms_err_D": float(np.sqrt(np.mean(err ** 2))) if len(err) else math.nan,
             "max_err_D": float(np.max(np.abs(err))) if len(err) else math.nan,

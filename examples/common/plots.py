@@ -217,7 +217,7 @@ def penetration(runs: Sequence[Run], path: str | Path) -> Path:
     axes[0].set_ylim(-0.2, 3)
     fig.tight_layout(rect=(0, 0.03, 1, 1))
     _method_note(fig, "raw FloatingInfo centre at every PART;"
-                 " contact = lowest point at the still-water level")
+                 " t from the contact of the undisturbed free fall")
     return save(fig, path)
 
 

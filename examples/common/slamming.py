@@ -57,10 +57,11 @@ def wedge_coefficient(force: np.ndarray, t: np.ndarray, t_contact: float, rho: f
     return np.where(tau > 0, c, np.nan)
 
 
-def contact_time(t: np.ndarray, z_bottom: np.ndarray, z_surface: float) -> float:
-    """Time at which a falling body's lowest point ``z_bottom(t)`` first reaches ``z_surface``.
+def crossing_time(t: np.ndarray, z_bottom: np.ndarray, z_surface: float) -> float:
+    """Time at which a body's lowest point ``z_bottom(t)`` first reaches ``z_surface`` in the data.
 
     Linear interpolation between the two samples around the crossing; ``nan`` if it never does.
+    A check of the simulated fall against :func:`free_fall_contact_time`.
     """
     t = np.asarray(t, dtype=float)
     gap = np.asarray(z_bottom, dtype=float) - z_surface
@@ -73,22 +74,30 @@ def contact_time(t: np.ndarray, z_bottom: np.ndarray, z_surface: float) -> float
     return float(t[k - 1] + (t[k] - t[k - 1]) * gap[k - 1] / (gap[k - 1] - gap[k]))
 
 
-def penetration(t: np.ndarray, z_centre: np.ndarray, z_surface: float, r: float,
-                g: float = 9.81) -> tuple[np.ndarray, np.ndarray, float]:
+def free_fall_contact_time(drop: float, r: float, g: float = 9.81) -> float:
+    r"""Contact time of a body released from rest with its centre ``drop`` above the still water.
+
+    :math:`t_0 = \sqrt{2 (drop - r)/g}` (no drag; refdata ``greenhow_lin_1983_freefall_parameters``:
+    bottom drop 0.445 m, impact speed :math:`\sqrt{2 g \cdot 0.445}` = 2.95 m/s).
+    """
+    return math.sqrt(2.0 * (drop - r) / g)
+
+
+def penetration(t: np.ndarray, z_centre: np.ndarray, z_surface: float, r: float, t0: float,
+                g: float = 9.81) -> tuple[np.ndarray, np.ndarray]:
     r"""Free-fall penetration :math:`(z_c(t_0) - z_c)/D` against :math:`(t-t_0)\sqrt{g/D}`.
 
-    :math:`t_0` = contact of the lowest point (:math:`z_c - r`) with the still surface,
-    :math:`z_c(t_0) = z_{surface} + r`, D = 2r (refdata ``greenhow_lin_1983_*``).
+    :math:`z_c(t_0) = z_{surface} + r` (lowest point at the still-water level), D = 2r
+    (refdata ``greenhow_lin_1983_*``: t* = t sqrt(g/D) from first contact, penetration of the centre / D).
 
     Returns
     -------
-    tstar, pen, t0
+    tstar, pen
     """
     d = 2.0 * r
-    t0 = contact_time(t, np.asarray(z_centre) - r, z_surface)
     tstar = (np.asarray(t, dtype=float) - t0) * math.sqrt(g / d)
     pen = (z_surface + r - np.asarray(z_centre, dtype=float)) / d
-    return tstar, pen, t0
+    return tstar, pen
 
 
 def mean_relative_deviation(x: np.ndarray, y: np.ndarray, x_ref: np.ndarray, y_ref: np.ndarray,
@@ -112,7 +121,8 @@ def deviations_at(x: np.ndarray, y: np.ndarray, x_ref: np.ndarray, y_ref: np.nda
     x_ref = np.asarray(x_ref, dtype=float)
     if x.size == 0:
         return np.empty(0)
-    sel = (x_ref >= x.min()) & (x_ref <= x.max())
+    slack = 1e-9 * (x.max() - x.min())  # a reference point at the end of the data is inside it
+    sel = (x_ref >= x.min() - slack) & (x_ref <= x.max() + slack)
     return np.interp(x_ref[sel], x, np.asarray(y, dtype=float)) - np.asarray(y_ref, dtype=float)[sel]
 
 

@@ -1,0 +1,264 @@
+"""Post-processing of the study (examples/common, examples/*/post.py) on synthetic and real files.
+
+Synthetic runs are built from the reference data themselves (a force history that *is* Campbell &
+Weynberg, a wedge force that *is* von Karman, a fall that *is* the Greenhow & Lin experiment), so the
+coefficients must come back as the reference values; the readers are checked on the real
+DualSPHysics 5.4 CSVs in shared/fixtures.
+"""
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from conftest import EXAMPLES, FIXTURES, REFDATA
+
+sys.path.insert(0, str(EXAMPLES))
+from common import analysis, casedata, plots, slamming, smoothing  # noqa: E402
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+PY = sys.executable
+
+
+def write_case_xml(run: Path, uservars: dict[str, float], data2d: bool = True) -> None:
+    """A Case.xml with the <constants>, <particles> and <uservars> parts GenCase writes."""
+    vars_xml = "\n".join(f'            <varnum name="{k}" value="{v:g}" />' for k, v in uservars.items())
+    run.mkdir(parents=True, exist_ok=True)
+    (run / "Case.xml").write_text(f"""<?xml version="1.0" encoding="UTF-8" ?>
+<case app="GenCase v5.4.354.01 (07-04-2025)">
+    <execution>
+        <particles np="10" nb="4" nbf="2" mkboundfirst="10" mkfluidfirst="1" />
+        <constants>
+            <data2d value="{'true' if data2d else 'false'}" />
+            <gravity x="0" y="0" z="-9.81" units_comment="m/s^2" />
+            <rhop0 value="1000" units_comment="kg/m^3" />
+            <dp value="0.01" units_comment="metres (m)" />
+        </constants>
+        <uservars>
+{vars_xml}
+        </uservars>
+    </execution>
+</case>
+""")
+
+
+def write_force_gauge(path: Path, t: np.ndarray, fz: np.ndarray) -> None:
+    """GaugesForce_<name>.csv as gauges.md describes it (time %f, values %g, magnitude first)."""
+    lines = ["time [s];force [N];forcex [N];forcey [N];forcez [N]"]
+    lines += [f"{ti:f};{abs(f):g};0;0;{f:g}" for ti, f in zip(t, fz)]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def is_png(path: Path) -> bool:
+    return path.is_file() and path.read_bytes()[:8] == PNG_MAGIC and path.stat().st_size > 10_000
+
+
+CYL = {"vEntry": 5.0, "cylR": 0.1, "gap0": 0.1, "tankL": 2.0, "depth": 0.5, "coefH": 1.2, "coefSound": 20}
+
+
+def cylinder_run(tmp: Path, scale: float = 1.0, name: str = "run", **over) -> Path:
+    """A forced-entry run whose gauge force is scale * Campbell & Weynberg (refdata table)."""
+    p = dict(CYL, **over)
+    cw = pd.read_csv(REFDATA / "cylinder_cs_campbell_weynberg_1980.csv", comment="#")
+    x = np.concatenate([np.linspace(-0.5, -0.01, 50), cw["vt_over_r"].to_numpy()])
+    cs = np.concatenate([np.zeros(50), scale * cw["Cs"].to_numpy()])
+    v, r = p["vEntry"], p["cylR"]
+    t = p["gap0"] / v + x * r / v
+    run = tmp / name
+    write_case_xml(run, p)
+    write_force_gauge(run / "GaugesForce_Cylinder.csv", t, cs * 1000 * v * v * r)
+    return run
+
+
+def test_reference_copies_are_the_shared_refdata():
+    copies = sorted((EXAMPLES / "common" / "ref").glob("*.csv"))
+    assert len(copies) == 11
+    for f in copies:
+        assert f.read_bytes() == (REFDATA / f.name).read_bytes(), f.name
+
+
+def test_case_xml_reader_on_gencase_fixture():
+    p = casedata.read_case_xml(FIXTURES / "gencase" / "cylinder_entry_2d" / "Case.xml")
+    assert p["data2d"] == 1.0 and p["dp"] == 0.01 and p["rhop0"] == 1000
+    assert p["h"] == pytest.approx(0.014142135624) and p["b"] == pytest.approx(357142.85714)
+    assert (p["np"], p["nb"], p["nbf"]) == (3934, 964, 615)
+    assert (p["cylR"], p["cylZ"], p["vEntry"], p["gravity_z"]) == (0.1, 0.45, 5.0, -9.81)
+
+
+def test_readers_on_real_tool_csvs():
+    tools = FIXTURES / "tools"
+    f = casedata.read_dsph_csv(tools / "cylinder_fall_2d" / "FloatingMotion_mk60.csv")
+    assert f["time"].iloc[1] == pytest.approx(5.001075879267e-02)
+    assert f["center.z"].iloc[0] == pytest.approx(0.45)
+    assert f["fvel.z"].iloc[1] == pytest.approx(-4.9060565e-01)
+    fc = casedata.read_dsph_csv(tools / "cylinder_entry_2d" / "ForceCylinder.csv")
+    assert fc["ForceFluid.z"].iloc[1] == pytest.approx(9.236261672140e03)
+    el = casedata.read_measuretool(tools / "cylinder_entry_2d" / "Elevation_Elevation.csv")
+    assert list(el.columns) == ["Part", "Time", "Elevation_0", "Elevation_1"]
+    assert el["Elevation_0"].iloc[2] == pytest.approx(0.310309)
+    swl = casedata.read_gauge(FIXTURES / "solver" / "dambreak_2d" / "GaugesSWL_Swl_x02.csv")
+    assert swl["swlz"].iloc[0] == pytest.approx(2.01382) and swl["time"].iloc[1] == pytest.approx(0.050048)
+
+
+def test_cs_of_a_campbell_weynberg_force_is_campbell_weynberg(tmp_path):
+    cw = casedata.read_ref("cylinder_cs_campbell_weynberg_1980")
+    df, p = analysis.cylinder_cs(cylinder_run(tmp_path))
+    after = df["vt_r"] >= 0
+    # time is written %f (1 us = 5e-5 in vt/r) and force %g (6 digits)
+    np.testing.assert_allclose(df.loc[after, "vt_r"], cw["vt_over_r"], atol=1e-4)
+    np.testing.assert_allclose(df.loc[after, "cs"], cw["Cs"], rtol=2e-5)
+    s = analysis.cylinder_summary(df, p)
+    assert s["peak_cs_raw"] == pytest.approx(cw["Cs"].iloc[0], rel=1e-5)
+    assert abs(s["vt_r_at_peak_raw"]) < 1e-4
+    assert s["mean_dev_cw"] < 1e-4
+    assert s["Fr"] == pytest.approx(5 / math.sqrt(9.81 * 0.2))
+    # the moving average of a decreasing convex curve lies above it but below its start value
+    assert 4.0 < s["peak_cs_smooth"] < cw["Cs"].iloc[0]
+
+
+def test_mean_deviation_of_a_scaled_force(tmp_path):
+    df, p = analysis.cylinder_cs(cylinder_run(tmp_path, scale=1.25))
+    assert analysis.cylinder_summary(df, p)["mean_dev_cw"] == pytest.approx(0.25, rel=1e-4)
+
+
+def test_3d_cs_is_per_unit_length(tmp_path):
+    run = cylinder_run(tmp_path, cylLen=0.5)
+    write_case_xml(run, dict(CYL, cylLen=0.5), data2d=False)
+    df, p = analysis.cylinder_cs(run)
+    cw = casedata.read_ref("cylinder_cs_campbell_weynberg_1980")
+    # the same force on a 0.5 m cylinder is twice the per-metre coefficient
+    assert p["dim"] == 3
+    np.testing.assert_allclose(df.loc[df["vt_r"] >= 0, "cs"], 2 * cw["Cs"], rtol=2e-5)
+
+
+def test_wedge_coefficient_of_a_von_karman_force(tmp_path):
+    p = {"vEntry": 5.0, "gap0": 0.1, "wedgeH": 0.1, "deadrise": 20.0, "tankL": 4.0, "depth": 1.0}
+    t0 = p["gap0"] / p["vEntry"]
+    t = t0 + np.linspace(-0.01, 0.02, 301)
+    tan2 = math.tan(math.radians(p["deadrise"])) ** 2
+    f = np.where(t > t0, math.pi * 1000 * p["vEntry"] ** 3 * (t - t0) / tan2, 0.0)
+    run = tmp_path / "w20"
+    write_case_xml(run, p)
+    write_force_gauge(run / "GaugesForce_Wedge.csv", t, f)
+    df, pp = analysis.wedge_cw(run)
+    inside = df["zeta_h"] > 0.05
+    np.testing.assert_allclose(df.loc[inside, "cw"], math.pi, rtol=1e-4)
+    assert df.loc[df["zeta_h"] <= 0, "cw"].isna().all()
+    s = analysis.wedge_summary(df, pp)
+    assert s["cw_mean"] == pytest.approx(math.pi, rel=1e-4)
+    assert s["wagner"] == pytest.approx(math.pi ** 3 / 4)
+
+
+def fall_run(tmp: Path, case: str = "HB") -> tuple[Path, float]:
+    """A fall whose centre follows free fall from rest, then the Greenhow & Lin experimental points."""
+    par = pd.read_csv(REFDATA / "greenhow_lin_1983_freefall_parameters.csv", comment="#")
+    par = par.set_index("quantity")
+    r = float(par.loc["radius_m", "value"])
+    drop = float(par.loc["centre_release_height_m", "value"])
+    depth, g = 0.5, 9.81
+    t0 = math.sqrt(2 * (drop - r) / g)
+    exp = pd.read_csv(REFDATA / f"greenhow_lin_1983_{case}_experimental_sun2018.csv", comment="#")
+    t_air = np.arange(0.0, t0, 0.005)
+    t = np.concatenate([t_air, t0 + exp["t_sqrt_g_over_D"].to_numpy() / math.sqrt(g / (2 * r))])
+    z = np.concatenate([depth + drop - 0.5 * g * t_air ** 2,
+                        depth + r - 2 * r * exp["penetration_over_D"].to_numpy()])
+    run = tmp / f"fall{case}"
+    write_case_xml(run, {"depth": depth, "drop": drop, "cylR": r, "rhoBody": 500 if case == "HB" else 1000,
+                         "tankL": 2.0})
+    (run / "csv").mkdir()
+    rows = ["part;time [s];fvel.z [m/s];center.x [m];center.y [m];center.z [m];"]
+    rows += [f"{k};{ti:20.12E};{0:15.7E};{1:20.12E};{0:20.12E};{zi:20.12E};"
+             for k, (ti, zi) in enumerate(zip(t, z))]
+    (run / "csv" / "FloatingMotion_mk60.csv").write_text("\r\n".join(rows) + "\r\n")
+    return run, float(par.loc["impact_velocity_m_s", "value"])
+
+
+def test_penetration_of_the_experiment_is_the_experiment(tmp_path):
+    run, v_impact = fall_run(tmp_path)
+    df, p = analysis.fall_penetration(run)
+    # contact of the undisturbed fall: the refdata impact speed is g*t0
+    assert p["t_contact"] * 9.81 == pytest.approx(v_impact, rel=1e-4)
+    # the first experimental point (t* = 0) is already 0.0024 D deep: the data cross a little earlier
+    assert p["t_cross"] == pytest.approx(p["t_contact"], abs=2e-4) and p["t_cross"] < p["t_contact"]
+    s = analysis.fall_summary(df, p)
+    assert s["case"] == "HB" and s["n_exp_points"] == 6
+    assert s["rms_err_D"] < 1e-9 and s["max_err_D"] < 1e-9
+
+
+def test_smoothing_keeps_lines_and_damps_noise():
+    x = np.sort(np.random.default_rng(1).uniform(0, 1, 2000))
+    xs, ys = smoothing.moving_average(x, 3 * x + 1, 0.05)
+    np.testing.assert_allclose(ys, 3 * xs + 1, atol=1e-9)
+    assert xs[0] >= 0.024 and xs[-1] <= 0.976
+    noisy = np.sin(6 * x) + np.random.default_rng(2).normal(0, 0.5, x.size)
+    xs, ys = smoothing.moving_average(x, noisy, 0.05)
+    assert np.std(ys - np.sin(6 * xs)) < 0.2 * 0.5
+    assert "0.05" in smoothing.describe(0.05, "vt/r")
+
+
+def test_slamming_helpers_against_definitions():
+    assert slamming.froude(5.0, 0.2) == pytest.approx(3.5697, rel=1e-4)
+    assert slamming.crossing_time(np.array([0, 1, 2.0]), np.array([3, 1, -1.0]), 0.0) == pytest.approx(1.5)
+    assert math.isnan(slamming.crossing_time(np.array([0, 1.0]), np.array([3, 2.0]), 0.0))
+    assert slamming.peak(np.array([0, 1, 2.0]), np.array([1, 5, 9.0]), 0, 1.5) == (5.0, 1.0)
+
+
+def test_figures_are_written(tmp_path):
+    runs = []
+    for k, v in enumerate((2.0, 5.0)):
+        df, p = analysis.cylinder_cs(cylinder_run(tmp_path, name=f"v{k}", vEntry=v))
+        runs.append((df, p, analysis.label(p, ("vEntry", "dp", "domain"))))
+    assert runs[0][2] == "V=2 m/s, dp=0.01 m, 2 x 0.5 m"
+    assert is_png(plots.cs_single(runs[0], tmp_path / "single.png"))
+    assert is_png(plots.cs_panels(runs, tmp_path / "panels.png", "t"))
+    assert is_png(plots.cs_compare(runs, tmp_path / "compare.png", "t"))
+    table = pd.DataFrame([analysis.cylinder_summary(df, p) for df, p, _ in runs])
+    assert is_png(plots.peak_cs(table, "Fr", "Fr", tmp_path / "peak.png", "t"))
+    csv = plots.save_table(table, tmp_path / "peak.csv", ["a note"])
+    assert csv.read_text().startswith("# a note\n") and len(pd.read_csv(csv, comment="#")) == 2
+    run, _ = fall_run(tmp_path, "NB")
+    df, p = analysis.fall_penetration(run)
+    assert is_png(plots.penetration([(df, p, "NB")], tmp_path / "fall.png"))
+    assert not list(tmp_path.glob(".*.tmp"))  # atomic writes leave no temporaries
+
+
+def test_post_scripts_on_synthetic_runs(tmp_path):
+    runs = [cylinder_run(tmp_path, name=f"V{v:g}", vEntry=v) for v in (2.0, 5.0, 10.0)]
+    post1 = EXAMPLES / "01_cylinder_entry_2d" / "post.py"
+    out = subprocess.run([PY, str(post1), "run", str(runs[1])], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert "peak C_S raw 5.150" in out.stdout and is_png(runs[1] / "CS.png")
+    prefix = tmp_path / "froude"
+    out = subprocess.run([PY, str(post1), "froude", "-o", str(prefix), *map(str, runs)],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    table = pd.read_csv(f"{prefix}_peak.csv", comment="#")
+    np.testing.assert_allclose(table["Fr"], [2 / math.sqrt(9.81 * 0.2), 5 / math.sqrt(9.81 * 0.2),
+                                             10 / math.sqrt(9.81 * 0.2)], rtol=1e-5)
+    assert is_png(Path(f"{prefix}_cs.png")) and is_png(Path(f"{prefix}_peak.png"))
+    # a missing run folder is one line on stderr, exit 1, no traceback
+    bad = subprocess.run([PY, str(post1), "run", str(tmp_path / "nothing")], capture_output=True, text=True,
+                         timeout=120)
+    assert bad.returncode == 1 and "Traceback" not in bad.stderr and bad.stderr.startswith("post.py: ")
+
+
+def test_dambreak_post_on_real_gauges(tmp_path):
+    run = tmp_path / "db"
+    write_case_xml(run, {"colL": 1.0, "colH": 2.0, "tankL": 4.0, "tankH": 1.0})
+    for name in ("GaugesSWL_Swl_z003.csv", "GaugesSWL_Swl_x02.csv"):
+        (run / name).write_bytes((FIXTURES / "solver" / "dambreak_2d" / name).read_bytes())
+    (run / "csv").mkdir()
+    (run / "csv" / "Elevation_Elevation.csv").write_bytes(
+        (FIXTURES / "tools" / "dambreak_2d" / "Elevation_Elevation.csv").read_bytes())
+    df, p = analysis.dam_tip(run)
+    assert df["Z"].iloc[0] == pytest.approx(1.01246) and df["T"].iloc[0] == 0
+    assert df["T"].iloc[1] == pytest.approx(0.005051 * math.sqrt(2 * 9.81))
+    out = subprocess.run([PY, str(EXAMPLES / "05_dambreak_2d" / "post.py"), "run", str(run)],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert is_png(run / "damtip.png") and (run / "damtip.csv").is_file()
