@@ -192,3 +192,48 @@ def test_moving_block_needs_its_motion_object(tmp_path):
     p, _ = _broken(tmp_path, '<objreal ref="0">', '<objreal ref="1">', case="cylinder_entry_2d")
     with pytest.raises(DsphError, match="refmotion=0"):
         read_casexml(p)
+
+
+MINIMAL = """<case>
+ <execution>
+  <parameters>
+   <parameter key="Visco" value="0.01"/> <parameter key="TimeMax" value="0.05"/>
+   <parameter key="TimeOut" value="0.01"/>
+  </parameters>
+  <particles np="3391" nb="2041" nbf="1941" mkboundfirst="11" mkfluidfirst="1">
+   <fixed mkbound="0" begin="0" count="1941"/>
+   <floating mkbound="1" begin="1941" count="100">
+    <massbody value="1.5"/> <masspart value="0.001"/> <center x="0.1" y="0.2" z="0.3"/>
+    <inertia x="0.01" y="0.02" z="0.03"/> <velini x="0.5" y="0" z="0"/>
+   </floating>
+   <fluid mkfluid="0" begin="2041" count="1350"/>
+  </particles>
+  <constants>
+   <data2d value="false"/> <gravity x="0" y="0" z="-9.81"/> <cflnumber value="0.2"/>
+   <gamma value="7"/> <rhop0 value="1000"/> <dp value="0.01"/> <h value="0.015"/>
+   <b value="100000"/> <massbound value="0.001"/> <massfluid value="0.001"/>
+  </constants>
+ </execution>
+</case>
+"""
+
+
+def test_minimal_case_xml_of_the_spec(tmp_path):
+    """bi4-and-tools.md §3.7: the smallest Case.xml the solver accepts (no casedef, no mk attributes,
+    old velini name) reads, resolves to defaults and survives a write/read round trip."""
+    p = tmp_path / "Case.xml"
+    p.write_text(MINIMAL)
+    c = read_casexml(p)
+    assert (c.np, c.nfixed, c.nfloat, c.nfluid, c.dim) == (3391, 1941, 100, 1350, 3)
+    assert [b.mk for b in c.blocks] == [11, 12, 1]
+    f = c.floatings[0].floating
+    np.testing.assert_array_equal(f.inertia, np.diag([0.01, 0.02, 0.03]))
+    assert f.linearvelini == (0.5, 0.0, 0.0)
+    r = c.resolved_parameters()
+    assert (r["StepAlgorithm"], r["Kernel"], r["TimeMax"]) == (1, 2, 0.05)
+    out = tmp_path / "again.xml"
+    c.write(out)
+    again = read_casexml(out)
+    assert again.to_string() == c.to_string() and again.constants == c.constants
+    assert again.floatings[0].floating.linearvelini == (0.5, 0.0, 0.0)
+    assert '<inertia x="0.01" y="0.02" z="0.03" units_comment="kg*m^2" />' in c.to_string()
