@@ -165,7 +165,9 @@ def case_xml(case: Case, date: str) -> CaseXml:
                                     refmotion=ref,
                                     floating=case.floating.get(b.mktype) if b.kind == "floating" else None))
     comments = [c.text for c in root.itersiblings(preceding=True) if isinstance(c, etree._Comment)][::-1]
-    box = (tuple(float(v) for v in parts.pos.min(axis=0)), tuple(float(v) for v in parts.pos.max(axis=0)))
+    # the _summary box is informative; GenCase prints it with %g
+    box = (tuple(float(f"{v:g}") for v in parts.pos.min(axis=0)),
+           tuple(float(f"{v:g}") for v in parts.pos.max(axis=0)))
     return CaseXml(constants=constants, blocks=blocks, mkboundfirst=case.mkboundfirst,
                    mkfluidfirst=case.mkfluidfirst, parameters=items, domain=domain, particle_box=box,
                    casedef=case.rd.child(root, "casedef"),

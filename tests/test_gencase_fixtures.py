@@ -1,0 +1,122 @@
+"""gencase reproduces the real GenCase 5.4 output of every fixture case.
+
+Checked against /shared/fixtures/gencase/<case>/ (Case.bi4, Case.xml written by GenCase v5.4.354.01):
+particle blocks (kind, mk, count, begin), positions as sets (1e-9 m), initial densities (rtol 1e-6),
+Case.xml constants and floating data (rtol 1e-9 on the printed values), uservars and motion, and
+Case.bi4 byte-identical once the AppName value is set to GenCase's.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import FIXTURES
+from dsph import bi4
+from dsph.casexml import read_casexml
+from dsph.files import read_case_bi4
+from gencase.cli import main
+
+CASES = ["cylinder_entry_2d", "wedge_entry_2d", "cylinder_fall_2d", "dambreak_2d", "floatingbox_3d"]
+
+
+@pytest.fixture(scope="module")
+def generated(tmp_path_factory):
+    """Run gencase once per fixture case (``-save:all``); returns {case: output folder}."""
+    out = {}
+    for case in CASES:
+        d = FIXTURES / "gencase" / case
+        definition = next(d.glob("*_Def.xml"))
+        folder = tmp_path_factory.mktemp(case)
+        # the definition is given without .xml, as the DualSPHysics scripts do
+        assert main([str(definition)[:-4], str(folder / "Case"), "-save:all"]) == 0
+        out[case] = folder
+    return out
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_blocks_positions_density(case, generated):
+    ref = read_case_bi4(FIXTURES / "gencase" / case / "Case.bi4")
+    got = read_case_bi4(generated[case] / "Case.bi4")
+    xref = read_casexml(FIXTURES / "gencase" / case / "Case.xml")
+    xgot = read_casexml(generated[case] / "Case.xml")
+    key = [(b.kind, b.mktype, b.mk, b.begin, b.count, b.refmotion) for b in xref.blocks]
+    assert [(b.kind, b.mktype, b.mk, b.begin, b.count, b.refmotion) for b in xgot.blocks] == key
+    assert (xgot.np, xgot.nb, xgot.nbf, xgot.mkboundfirst, xgot.mkfluidfirst) == \
+        (xref.np, xref.nb, xref.nbf, xref.mkboundfirst, xref.mkfluidfirst)
+    for b in xref.blocks:  # positions as sets, block by block
+        s = slice(b.begin, b.begin + b.count)
+        a = ref.pos[s][np.lexsort(ref.pos[s].T)]
+        g = got.pos[s][np.lexsort(got.pos[s].T)]
+        assert np.max(np.abs(a - g)) <= 1e-9, b
+    assert np.array_equal(ref.idp, got.idp)
+    np.testing.assert_allclose(got.rhop, ref.rhop, rtol=1e-6)
+    np.testing.assert_array_equal(got.vel, ref.vel)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_casexml_constants_floatings_motion(case, generated):
+    xref = read_casexml(FIXTURES / "gencase" / case / "Case.xml")
+    xgot = read_casexml(generated[case] / "Case.xml")
+    cr, cg = xref.constants, xgot.constants
+    assert (cg.data2d, cg.data2dposy, cg.gravity) == (cr.data2d, cr.data2dposy, cr.gravity)
+    for name in ("cflnumber", "gamma", "rhop0", "dp", "h", "b", "massbound", "massfluid"):
+        assert getattr(cg, name) == pytest.approx(getattr(cr, name), rel=1e-9), name
+    assert len(xgot.floatings) == len(xref.floatings)
+    for fr, fg in zip(xref.floatings, xgot.floatings):
+        r, g = fr.floating, fg.floating
+        assert g.massbody == pytest.approx(r.massbody, rel=1e-9)
+        assert g.masspart == pytest.approx(r.masspart, rel=1e-9)
+        np.testing.assert_allclose(g.center, r.center, rtol=1e-9, atol=1e-12)
+        # off-diagonal terms are round-off (1e-20) in both: compared with an absolute tolerance
+        np.testing.assert_allclose(g.inertia, r.inertia, rtol=1e-9, atol=1e-15)
+    assert xgot.uservars_values() == xref.uservars_values()
+    assert [(o.ref, o.begins, o.moves) for o in xgot.motion_objects()] == \
+        [(o.ref, o.begins, o.moves) for o in xref.motion_objects()]
+    assert [(p.key, p.value, p.comment) for p in xgot.parameters] == \
+        [(p.key, p.value, p.comment) for p in xref.parameters]
+    assert xgot.domain == xref.domain
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_case_bi4_byte_identical(case, generated, tmp_path):
+    ref_path = FIXTURES / "gencase" / case / "Case.bi4"
+    ours = bi4.read_bi4(generated[case] / "Case.bi4")
+    ours.set("AppName", bi4.TYPE_TEXT, bi4.read_bi4(ref_path).get("AppName"))
+    bi4.write_bi4(tmp_path / "Case.bi4", ours)
+    assert (tmp_path / "Case.bi4").read_bytes() == ref_path.read_bytes()
+
+
+def test_vtk_all_matches_fixture(generated):
+    vtk = pytest.importorskip("vtk")
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    def load(path):
+        r = vtk.vtkPolyDataReader()
+        r.SetFileName(str(path))
+        r.ReadAllScalarsOn()
+        r.ReadAllFieldsOn()
+        r.Update()
+        p = r.GetOutput()
+        pd = p.GetPointData()
+        n = range(pd.GetNumberOfArrays())
+        arrays = {pd.GetArrayName(i): vtk_to_numpy(pd.GetArray(i)) for i in n}
+        types = {pd.GetArrayName(i): pd.GetArray(i).GetDataTypeAsString() for i in n}
+        return vtk_to_numpy(p.GetPoints().GetData()), arrays, types
+
+    for case in ("cylinder_fall_2d", "floatingbox_3d"):
+        pr, ar, tr = load(FIXTURES / "gencase" / case / "Case_All.vtk")
+        pg, ag, tg = load(generated[case] / "Case_All.vtk")
+        assert tg == tr
+        np.testing.assert_array_equal(pg, pr)
+        for name in ar:
+            np.testing.assert_allclose(ag[name], ar[name], rtol=1e-6)
+
+
+def test_deterministic(generated, tmp_path):
+    case = "cylinder_fall_2d"
+    definition = next((FIXTURES / "gencase" / case).glob("*_Def.xml"))
+    assert main([str(definition), str(tmp_path / "Case"), "-save:all"]) == 0
+    names = sorted(p.name for p in generated[case].iterdir())
+    assert names == sorted(p.name for p in tmp_path.iterdir())
+    for name in names:
+        assert (tmp_path / name).read_bytes() == (generated[case] / name).read_bytes(), name
