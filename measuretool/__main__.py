@@ -1,0 +1,7 @@
+"""``python -m measuretool``: same as the ``measuretool`` console script
+(``python -m measuretool.computeforces_cli`` runs ``computeforces``)."""
+import sys
+
+from measuretool.cli import main
+
+sys.exit(main())

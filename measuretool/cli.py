@@ -1,0 +1,286 @@
+"""``measuretool``: particle data interpolated at points, with MeasureTool's command line (spec §4.4).
+
+Example::
+
+    measuretool -dirdata Case_out/data -points pts.txt -onlytype:-all,+fluid \\
+        -vars:-all,+vel,+press -savecsv out/Measure
+
+writes ``out/Measure_Vel.csv``, ``out/Measure_Press.csv`` and ``out/Measure_PointsDef.vtk``;
+``-elevation[:threshold]`` gives ``<base>_Elevation.csv`` and ``<base>_EtaLinesDef.vtk``.
+Every CSV is written once, at the end: a failure leaves no partial file.
+"""
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numba
+import numpy as np
+
+from dsph.errors import DsphError, cli_entry
+from dsph.files import read_part
+from dsph.kernels import KernelConstants
+from measuretool import hvars as hv
+from measuretool.csvout import MeasureCsv
+from measuretool.interpolate import kernel_sums, shepard
+from measuretool.neighbours import build_cells
+from measuretool.points import PointSet, parse_points_def, read_points_file, read_points_pos
+from measuretool.track import Tracker
+from partvtk import vtkout
+from partvtk.args import OptionReader, parse_plus_minus
+from partvtk.dataset import DataSource
+from partvtk.selection import ParticleFilter
+from partvtk.variables import particle_mass, pressure
+
+PROG = "measuretool"
+
+# -vars key -> (label, unit, components); output files <base>_<label>.csv, in this order.
+MVARS = {
+    "vel": ("Vel", "m/s", 3), "vel.x": ("Vel.x", "m/s", 1), "vel.y": ("Vel.y", "m/s", 1),
+    "vel.z": ("Vel.z", "m/s", 1), "vel.m": ("Vel.m", "m/s", 1), "rhop": ("Rhop", "kg/m^3", 1),
+    "press": ("Press", "Pa", 1), "mass": ("Mass", "kg", 1), "vol": ("Vol", "m^3", 1),
+    "kcorr": ("Kcorr", "-", 1),
+}
+DEFAULT_VARS = ["vel", "rhop", "press"]
+# Columns of the particle value matrix that is interpolated.
+_SOURCES = ["vel.x", "vel.y", "vel.z", "rhop", "press", "mass", "vol"]
+
+USAGE = """usage: measuretool -dirdata <dir> | -filedata <file.bi4> [-first:n] [-last:n] [-files:list]
+         -points <file> | -pointsdef:<def> | -pointspos <file.csv>  [-trackmk:mk]
+         [-onlytype:list] [-onlymk:list] [-onlyid:list] [-onlypos:...] [-onlyvel:vmin:vmax]
+         [-vars:list] [-elevation[:threshold]] [-hvars:list]
+         [-kclimit:f] [-kcdummy:f] [-kcusedummy:0|1] [-distinter_2h:f] [-distinter:d]
+         -savecsv <base> [-savevtk <base>] [-csvsep:0|1] [-createdirs:0|1] [-threads:n]
+vars: vel, vel.x, vel.y, vel.z, vel.m, rhop, press, mass, vol, kcorr (default vel,rhop,press)
+hvars: eta, eta1, bottom, depthsum, depthmax, depthfirst, depthlast
+"""
+
+
+@dataclass
+class Config:
+    source: DataSource = field(default_factory=DataSource)
+    filter: ParticleFilter = field(default_factory=ParticleFilter)
+    vars: list[str] | None = None
+    points: PointSet | None = None
+    pointspos: np.ndarray | None = None
+    trackmk: int | None = None
+    kclimit: float | None = None
+    kcdummy: float = 0.0
+    kcusedummy: bool = True
+    distinter_2h: float | None = None
+    distinter: float | None = None
+    elevation: bool = False
+    elev_threshold: float | None = None
+    hvars: list[str] = field(default_factory=list)
+    savecsv: Path | None = None
+    savevtk: Path | None = None
+    sep: str = ";"
+    createdirs: bool = True
+
+
+def parse_args(argv: list[str]) -> Config:
+    """The configuration of one run from MeasureTool options."""
+    cfg = Config()
+    reader = OptionReader(argv)
+    for opt in reader:
+        if cfg.source.parse(opt, reader) or cfg.filter.parse(opt):
+            continue
+        name = opt.name
+        if name == "points":
+            cfg.points = read_points_file(reader.path(opt))
+        elif name == "pointsdef":
+            cfg.points = parse_points_def(opt.text)
+        elif name == "pointspos":
+            cfg.pointspos = read_points_pos(reader.path(opt))
+        elif name == "trackmk":
+            cfg.trackmk = int(opt.number(0, int))
+        elif name == "vars":
+            cfg.vars = parse_plus_minus(opt, list(MVARS), cfg.vars if cfg.vars is not None else DEFAULT_VARS)
+        elif name == "elevation":
+            cfg.elevation = True
+            cfg.elev_threshold = float(opt.number()) if opt.values else None
+        elif name == "hvars":
+            cfg.hvars = parse_plus_minus(opt, list(hv.HVARS), cfg.hvars, {})
+        elif name in ("kclimit", "kcdummy", "distinter_2h", "distinter"):
+            value = float(opt.number())
+            if value < 0 or (name == "distinter_2h" and value == 0):
+                raise opt.fail("expected a positive value")
+            setattr(cfg, name, value)
+        elif name == "kcusedummy":
+            cfg.kcusedummy = opt.flag()
+        elif name in ("savecsv", "savevtk"):
+            p = Path(reader.path(opt))
+            setattr(cfg, name, p.with_suffix("") if p.suffix.lower() in (".csv", ".vtk") else p)
+        elif name == "threads":
+            n = int(opt.number(0, int))
+            if n > 0:
+                numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
+        elif name == "csvsep":
+            cfg.sep = "," if opt.flag() else ";"
+        elif name == "createdirs":
+            cfg.createdirs = opt.flag()
+        else:
+            raise opt.fail("see measuretool -h")
+    if cfg.points is None and cfg.pointspos is None:
+        raise DsphError("no measuring points: give -points <file>, -pointsdef:<def> or -pointspos <file>")
+    if cfg.savecsv is None and cfg.savevtk is None:
+        raise DsphError("no output: give -savecsv <base> and/or -savevtk <base>")
+    if cfg.hvars and not cfg.elevation:
+        cfg.elevation = True
+    if cfg.vars is None:
+        # With -elevation and no -vars the real tool writes the elevation only (fixture logs).
+        cfg.vars = [] if cfg.elevation else list(DEFAULT_VARS)
+    if not cfg.vars and not cfg.elevation:
+        raise DsphError("-vars selects no variable and -elevation is not given: nothing to measure",
+                        element="-vars")
+    return cfg
+
+
+@dataclass
+class _Run:
+    """What one run needs besides the options."""
+
+    cfg: Config
+    kernel: KernelConstants
+    base: Path
+    points0: np.ndarray
+    lines: list[np.ndarray]
+    csvs: dict[str, MeasureCsv] = field(default_factory=dict)
+    elev: hv.HvarsCsv | None = None
+
+
+def _interaction(cfg: Config, h: float, dim: int) -> KernelConstants:
+    """Kernel of the interpolation; -distinter_2h / -distinter scale the support (and h)."""
+    if cfg.distinter is not None:
+        h = cfg.distinter / 2.0
+    elif cfg.distinter_2h is not None:
+        h = h * cfg.distinter_2h
+    return KernelConstants.compute(h, dim)
+
+
+def _points_of_part(cfg: Config, k: int, tracker: Tracker | None, part, ptype, mk) -> np.ndarray:
+    """Measuring points for the k-th processed part."""
+    if cfg.pointspos is not None:
+        if k >= len(cfg.pointspos):
+            raise DsphError(f"-pointspos gives {len(cfg.pointspos)} lines of positions, "
+                            f"part {part.cpart} is the {k + 1}-th processed", element="-pointspos")
+        return cfg.pointspos[k]
+    if tracker is not None:
+        sel = mk == cfg.trackmk
+        return tracker.points_at(part.idp[sel], part.pos[sel])
+    return cfg.points.pos
+
+
+def _measure_part(run: _Run, k: int, path: Path, blocks, tracker: Tracker | None) -> None:
+    cfg = run.cfg
+    part = read_part(path, blocks)
+    ptype = part.ptype
+    mk = part.mk if blocks is not None else None
+    keep = cfg.filter.mask(part.idp, ptype, mk, part.pos, part.vel)
+    head = part.head
+    rhop = part.rhop[keep]
+    mass = particle_mass(ptype[keep], head.massbound, head.massfluid)
+    vol = (mass / rhop).astype(np.float32)
+    vel = part.vel[keep]
+    src = {"vel.x": vel[:, 0], "vel.y": vel[:, 1], "vel.z": vel[:, 2], "rhop": rhop,
+           "press": pressure(rhop, head.b, head.rhop0, head.gamma), "mass": mass, "vol": vol}
+    points = _points_of_part(cfg, k, tracker, part, ptype, mk)
+    cells = build_cells(part.pos[keep], float(run.kernel.kernel_size))
+    values = np.stack([src[s] for s in _SOURCES], axis=1).astype(np.float32)
+    kc, sums = kernel_sums(points, cells, vol, values, run.kernel)
+    kclimit = 0.5 if cfg.kclimit is None else cfg.kclimit
+    res = shepard(kc, sums, kclimit, cfg.kcdummy, cfg.kcusedummy)
+    col = {s: res[:, i] for i, s in enumerate(_SOURCES)}
+    vel_i = np.stack([col["vel.x"], col["vel.y"], col["vel.z"]], axis=1)
+    out = {"vel": vel_i, "vel.m": np.sqrt((vel_i ** 2).sum(axis=1)), "kcorr": kc,
+           **{s: col[s] for s in _SOURCES}}
+    for key in cfg.vars:
+        run.csvs[key].add(part.cpart, part.time, out[key])
+    if run.elev is not None:
+        kc_lines = [kernel_sums(points[line], cells, vol, values[:, :0], run.kernel)[0]
+                    for line in run.lines]
+        run.elev.add(part.cpart, part.time, [points[line, 2] for line in run.lines], kc_lines)
+    if cfg.savevtk is not None:
+        arrays = {MVARS[key][0]: np.asarray(out[key], dtype=np.float32) for key in cfg.vars}
+        vtkout.write_legacy(run.base.with_name(f"{cfg.savevtk.name}_{part.cpart:04d}.vtk"),
+                            vtkout.points_polydata(points.astype(np.float32), arrays))
+    print(f"LoadData> {path}")
+
+
+def _lines(points: PointSet) -> list[np.ndarray]:
+    """Vertical lines of points: indices grouped by (x, y) in order of appearance, z ascending."""
+    xy = points.pos[:, :2]
+    _, first, inv = np.unique(xy, axis=0, return_index=True, return_inverse=True)
+    groups = [np.nonzero(inv.ravel() == g)[0] for g in np.argsort(first)]
+    return [g[np.argsort(points.pos[g, 2], kind="stable")] for g in groups]
+
+
+def run(cfg: Config) -> None:
+    """Measure every selected part, then write the files."""
+    parts = cfg.source.parts()
+    mk_types = cfg.source.mk_types()
+    if (cfg.filter.mks is not None or cfg.trackmk is not None) and not mk_types:
+        raise DsphError("Mk of the particles unknown: no Part_Head.ibi4 in the data folder and no "
+                        "-filexml", element="-onlymk/-trackmk")
+    cfg.filter.check_mks(mk_types)
+    if cfg.trackmk is not None and cfg.trackmk not in mk_types:
+        raise DsphError(f"mk {cfg.trackmk} does not exist; the case has mk "
+                        f"{', '.join(map(str, sorted(mk_types)))}", element="-trackmk")
+    blocks = cfg.source.blocks()
+    first = read_part(parts[0][1], blocks)
+    dim = 2 if first.head.data2d else 3
+    kernel = _interaction(cfg, first.head.h, dim)
+    pointset = (cfg.points if cfg.points is not None
+                else PointSet(cfg.pointspos[0], [(0, cfg.pointspos.shape[1])]))
+    base = cfg.savecsv if cfg.savecsv is not None else cfg.savevtk
+    r = _Run(cfg, kernel, base, pointset.pos, _lines(pointset) if cfg.elevation else [])
+    if cfg.createdirs:
+        base.parent.mkdir(parents=True, exist_ok=True)
+    if cfg.savecsv is not None:
+        for key in cfg.vars:
+            label, unit, ncomp = MVARS[key]
+            r.csvs[key] = MeasureCsv(cfg.savecsv.with_name(f"{cfg.savecsv.name}_{label}.csv"),
+                                     label, unit, ncomp, pointset.pos, cfg.sep)
+    if cfg.elevation:
+        thr = cfg.elev_threshold if cfg.elev_threshold is not None else (0.4 if dim == 2 else 0.5)
+        r.elev = hv.HvarsCsv(base, ["eta"] + [v for v in cfg.hvars if v != "eta"],
+                             [pointset.pos[line[0]] for line in r.lines], thr, cfg.sep)
+    print(f"Config> Data:{dim}D  KcLimit:{cfg.kclimit if cfg.kclimit is not None else 0.5}  "
+          f"KcUseDummy:{cfg.kcusedummy}  KcDummy:{cfg.kcdummy:f}")
+    print(f"Config> Interpolation points:{len(pointset.pos)}")
+    tracker = Tracker(pointset.pos) if cfg.trackmk is not None else None
+    for k, (_, path) in enumerate(parts):
+        _measure_part(r, k, path, blocks, tracker)
+    # Definition files first, then the CSVs: all after every part was measured.
+    idx = {"Idx": np.arange(len(pointset.pos), dtype=np.uint32)}
+    vtkout.write_legacy(base.with_name(f"{base.name}_PointsDef.vtk"),
+                        vtkout.points_polydata(pointset.pos, idx, scalars="Idx"))
+    if r.elev is not None:
+        group_of = np.zeros(len(pointset.pos), dtype=np.int32)
+        for g, (a, n) in enumerate(pointset.groups):
+            group_of[a:a + n] = g
+        vtkout.write_legacy(base.with_name(f"{base.name}_EtaLinesDef.vtk"),
+                            vtkout.lines_polydata(np.array([pointset.pos[ln[0]] for ln in r.lines]),
+                                                  np.array([pointset.pos[ln[-1]] for ln in r.lines]),
+                                                  group_of[[ln[0] for ln in r.lines]]))
+        if cfg.savecsv is not None:
+            r.elev.write()
+            print(f"SaveCSV> {r.elev.paths()}")
+    for c in r.csvs.values():
+        c.write()
+        print(f"SaveCSV> {c.path}")
+
+
+@cli_entry(PROG)
+def main(argv: list[str]) -> int:
+    """Entry point of ``measuretool`` (console script and ``python -m measuretool``)."""
+    if not argv or argv[0] in ("-h", "-help", "--help"):
+        print(USAGE, end="")
+        return 0 if argv else 1
+    run(parse_args(argv))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
