@@ -1,0 +1,374 @@
+"""The three SPH interaction passes of one force computation (solver-numerics.md §2).
+
+* fluid pass: every particle ``a`` of the fluid block ``[npb, np)`` (fluid and floating) gathers
+  from fluid/floating cells (pass "fluid-fluid") then from fixed/moving cells ("fluid-bound");
+  it gets acceleration (no gravity), :math:`\\dot\\rho` (continuity + density diffusion) and the
+  viscous dt term.
+* bound pass: every boundary particle gathers :math:`\\dot\\rho` and the viscous dt term from
+  fluid/floating neighbours only (DBC, §2.8).  Boundary–boundary pairs are never visited.
+
+Each pass is compiled once per feature set by :func:`make_passes` (dimension, kernel,
+viscosity, density diffusion, floating bodies): options are compile-time constants, so there is
+no per-pair branching on them.  Pair arithmetic is float32 as in DualSPHysics (§0); positions
+are float64 and their differences are cast to float32.  Each particle's sums run over its
+neighbours in the fixed cell order (z, y, contiguous x strip, cell-sorted particles), in a
+``prange`` over target particles without atomics: results do not depend on the thread count.
+
+The float32 constants travel in one array indexed by the ``C_*`` names below
+(:func:`pack_constants`).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from solver.density_diffusion import fourtakas, molteni
+from solver.viscosity import artificial_coef, laminar_coef
+
+# Indices into the float32 constant array.
+C_H, C_FOURH2, C_ETA2, C_KA, C_KB, C_KC, C_KD, C_KE, C_KF = range(9)
+C_CS0, C_VISCO, C_VISCOB, C_DDTKHCS0, C_DDTGZ, C_RHO0, C_INVGAMMA = range(9, 16)
+C_MASSF, C_MASSB, C_MASSF12 = range(16, 19)
+N_CONSTANTS = 19
+
+KERNEL_CUBIC, KERNEL_WENDLAND = 1, 2
+VISCO_ARTIFICIAL, VISCO_LAMINARSPS, VISCO_LAMINAR = 1, 2, 3
+TYPE_FIXED, TYPE_MOVING, TYPE_FLOATING, TYPE_FLUID = 0, 1, 2, 3
+
+ALMOSTZERO = np.float32(1e-18)
+
+
+def kernel_constants(kernel: int, h: float, dim3: bool) -> tuple[float, ...]:
+    """Kernel constants as DualSPHysics codes them [FunSphKernel.h, solver-numerics §1.3].
+
+    Wendland: ``(awen, bwenh)`` with the coded decimals 0.557/h², −2.7852/h⁴ (2D) and
+    0.41778/h³, −2.08891/h⁵ (3D).  Cubic: ``(a2, c1, d1, c2, a24, odwdeltap)`` with
+    :math:`\\alpha_D=10/(7\\pi h^2)` (2D) or :math:`1/(\\pi h^3)` (3D), :math:`A=\\alpha_D/h`,
+    ``c1=-3A``, ``d1=9A/4``, ``c2=-3A/4``, ``a24=α/4`` and ``odwdeltap=1/W(q=2/3)``.
+    """
+    if kernel == KERNEL_WENDLAND:
+        if dim3:
+            return (0.41778 / (h * h * h), -2.08891 / (h * h * h * h * h))
+        return (0.557 / (h * h), -2.7852 / (h * h * h * h))
+    a2 = 1.0 / (math.pi * h ** 3) if dim3 else 10.0 / (7.0 * math.pi * h ** 2)
+    aa = a2 / h
+    deltap = 1.0 / 1.5
+    wdeltap = a2 * (1.0 - 1.5 * deltap * deltap + 0.75 * deltap ** 3)
+    return (a2, -3.0 * aa, 2.25 * aa, -0.75 * aa, 0.25 * a2, 1.0 / wdeltap)
+
+
+def pack_constants(*, h: float, kernel: int, dim3: bool, cs0: float, visco: float,
+                   visco_bound_factor: float, ddt_value: float, gz: float, b: float, rho0: float,
+                   gamma: float, massfluid: float, massbound: float) -> np.ndarray:
+    """Float32 constant array of the interaction (solver-numerics §1.2).
+
+    ``eta2 = (0.1 h)^2``, kernel support ``(2h)^2``, DDT prefactor
+    ``DDTkh·cs0 = δ·2h·cs0`` and ``DDTgz = ρ0|gz|/B``.
+    """
+    c = np.zeros(N_CONSTANTS, dtype=np.float32)
+    hf = float(np.float32(h))
+    c[C_H] = hf
+    c[C_FOURH2] = np.float32(2.0 * hf) ** 2
+    c[C_ETA2] = np.float32(0.1 * hf) ** 2
+    kc = kernel_constants(kernel, hf, dim3)
+    c[C_KA:C_KA + len(kc)] = kc
+    c[C_CS0] = cs0
+    c[C_VISCO] = visco
+    c[C_VISCOB] = np.float32(visco) * np.float32(visco_bound_factor)
+    # DDTkh = KernelSize * DensityDTvalue in float, then times (float)Cs0 in the pair loop.
+    c[C_DDTKHCS0] = np.float32(np.float32(2.0 * hf) * np.float32(ddt_value)) * np.float32(cs0)
+    c[C_DDTGZ] = rho0 * abs(gz) / b
+    c[C_RHO0] = rho0
+    c[C_INVGAMMA] = np.float32(1.0) / np.float32(gamma)
+    c[C_MASSF] = massfluid
+    c[C_MASSB] = massbound
+    c[C_MASSF12] = np.float32(massfluid) * np.float32(1.2)
+    return c
+
+
+@njit(cache=True, inline="always")
+def kernel_fac(rr2, cte, kernel):
+    """:math:`F=\\frac1r\\frac{dW}{dr}` for :math:`r^2` inside the support (float32).
+
+    Wendland: :math:`\\beta_D(1-q/2)^3`; cubic: :math:`A(-3q+\\frac94q^2)/r` for
+    :math:`r\\le h`, :math:`-\\frac34A(2-q)^2/r` beyond (solver-numerics §1.3).
+    """
+    rad = np.sqrt(rr2)
+    qq = rad / cte[C_H]
+    if kernel == KERNEL_WENDLAND:
+        wqq1 = np.float32(1.0) - np.float32(0.5) * qq
+        return cte[C_KB] * wqq1 * wqq1 * wqq1
+    if rad > cte[C_H]:
+        wqq2 = np.float32(2.0) - qq
+        return (cte[C_KD] * wqq2 * wqq2) / rad
+    return (cte[C_KB] * qq + cte[C_KC] * qq * qq) / rad
+
+
+@njit(cache=True, inline="always")
+def cubic_wab(rr2, cte):
+    """Cubic spline :math:`W`: :math:`\\alpha_D(1-\\frac32q^2+\\frac34q^3)` for :math:`r\\le h`,
+    :math:`\\frac14\\alpha_D(2-q)^3` beyond (solver-numerics §1.3)."""
+    rad = np.sqrt(rr2)
+    qq = rad / cte[C_H]
+    if rad > cte[C_H]:
+        wqq2 = np.float32(2.0) - qq
+        return cte[C_KE] * wqq2 * wqq2 * wqq2
+    return cte[C_KA] * (np.float32(1.0) + (np.float32(0.75) * qq - np.float32(1.5)) * qq * qq)
+
+
+@njit(cache=True, inline="always")
+def cubic_tensil(rr2, cte, rhoa, pa, rhob, pb):
+    """Monaghan tensile correction of the cubic kernel (solver-numerics §1.3).
+
+    .. math:: T_{ab}=(W_{ab}/W_{\\Delta p})^4(R_a+R_b),\\quad R_k=0.01\\,p_k/\\rho_k^2\\ (p_k>0),
+              \\ -0.2\\,p_k/\\rho_k^2\\ (p_k\\le0)
+    """
+    fab = cubic_wab(rr2, cte) * cte[C_KF]
+    fab *= fab
+    fab *= fab
+    ta = (pa / (rhoa * rhoa)) * (np.float32(0.01) if pa > np.float32(0.0) else np.float32(-0.2))
+    tb = (pb / (rhob * rhob)) * (np.float32(0.01) if pb > np.float32(0.0) else np.float32(-0.2))
+    return fab * (ta + tb)
+
+
+@njit(cache=True, inline="always")
+def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pos, vel, rho, press, ptype, mass,
+                 cte, acc, dim3, kernel, visco_kind, ddt, floating, boundp2):
+    """Sum the contributions of particles ``b0..b1`` (one contiguous cell strip) on particle a.
+
+    ``acc`` = (ace.x, ace.y, ace.z, rhodot, ddt sum, viscdt max, ddt cancelled) in float32
+    (the last a bool); the updated tuple is returned.  Momentum §2.3 (pressure
+    :math:`(p_a+p_b)/(\\rho_a\\rho_b)` + tensile term), viscosity §2.4/2.5, continuity §2.6
+    (:math:`m_b\\mathbf v_{ab}\\cdot\\nabla W\\,\\rho_a/\\rho_b`), DDT §2.7 with its cancellation
+    rules, viscous dt term §2.9.
+    """
+    fourh2 = cte[C_FOURH2]
+    eta2 = cte[C_ETA2]
+    zero = np.float32(0.0)
+    acx, acy, acz, arp, dl, visc, cancel = acc
+    for b in range(b0, b1):
+        drx = np.float32(pax - pos[b, 0])
+        dry = np.float32(pay - pos[b, 1]) if dim3 else zero
+        drz = np.float32(paz - pos[b, 2])
+        if dim3:
+            rr2 = drx * drx + dry * dry + drz * drz
+        else:
+            rr2 = drx * drx + drz * drz
+        if rr2 <= fourh2 and rr2 >= ALMOSTZERO:
+            fac = kernel_fac(rr2, cte, kernel)
+            frx = fac * drx
+            fry = fac * dry
+            frz = fac * drz
+            ftp2 = False
+            if boundp2:
+                massb = cte[C_MASSB]
+            else:
+                massb = cte[C_MASSF]
+                if floating:
+                    ftp2 = ptype[b] == TYPE_FLOATING
+                    if ftp2:
+                        massb = mass[b]
+                        if ddt == 1 and massb <= cte[C_MASSF12]:
+                            cancel = True
+            rhob = rho[b]
+            prb = press[b]
+            # Momentum: pressure (+ cubic tensile correction).
+            prs = (pra + prb) / (rhoa * rhob)
+            if kernel == KERNEL_CUBIC:
+                prs += cubic_tensil(rr2, cte, rhoa, pra, rhob, prb)
+            p_vpm = -prs * massb
+            acx += p_vpm * frx
+            if dim3:
+                acy += p_vpm * fry
+            acz += p_vpm * frz
+            # Continuity.
+            dvx = vax - vel[b, 0]
+            dvy = (vay - vel[b, 1]) if dim3 else zero
+            dvz = vaz - vel[b, 2]
+            if dim3:
+                arp += massb * (dvx * frx + dvy * fry + dvz * frz) * (rhoa / rhob)
+            else:
+                arp += massb * (dvx * frx + dvz * frz) * (rhoa / rhob)
+            # Density diffusion with its cancellation rules (§2.7 table).
+            if ddt != 0 and not cancel:
+                if dim3:
+                    dot3 = drx * frx + dry * fry + drz * frz
+                else:
+                    dot3 = drx * frx + drz * frz
+                if ddt == 1:
+                    if boundp2:
+                        cancel = True
+                    else:
+                        dl += molteni(rhoa, rhob, massb, dot3, rr2, eta2, cte[C_DDTKHCS0])
+                elif not ftp2:
+                    if boundp2:
+                        if ddt == 2:
+                            cancel = True
+                    else:
+                        dl += fourtakas(rhoa, rhob, massb, dot3, rr2, eta2, cte[C_DDTKHCS0], drz,
+                                            cte[C_DDTGZ], cte[C_RHO0], cte[C_INVGAMMA])
+            # Viscosity and viscous dt term.
+            if dim3:
+                dot = drx * dvx + dry * dvy + drz * dvz
+            else:
+                dot = drx * dvx + drz * dvz
+            dot_rr2 = dot / (rr2 + eta2)
+            if dot_rr2 > visc:
+                visc = dot_rr2
+            alpha = cte[C_VISCOB] if boundp2 else cte[C_VISCO]
+            if visco_kind == VISCO_ARTIFICIAL:
+                pi_visc = artificial_coef(dot, dot_rr2, rhoa, rhob, alpha, cte[C_CS0], cte[C_H], massb)
+                acx -= pi_visc * frx
+                if dim3:
+                    acy -= pi_visc * fry
+                acz -= pi_visc * frz
+            else:
+                if dim3:
+                    dot3v = drx * frx + dry * fry + drz * frz
+                else:
+                    dot3v = drx * frx + drz * frz
+                vtemp = laminar_coef(rr2, eta2, rhoa, rhob, alpha, dot3v, massb)
+                acx += vtemp * dvx
+                if dim3:
+                    acy += vtemp * dvy
+                acz += vtemp * dvz
+    return acx, acy, acz, arp, dl, visc, cancel
+
+
+@njit(cache=True, inline="always")
+def _bound_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pos, vel, rho, ptype, mass, cte, arp, visc,
+                 dim3, kernel, floating):
+    """Continuity (§2.8) and viscous dt term of boundary particle a from fluid/floating b0..b1.
+
+    Returns the updated ``(rhodot, viscdt max)`` (float32).
+    """
+    fourh2 = cte[C_FOURH2]
+    eta2 = cte[C_ETA2]
+    zero = np.float32(0.0)
+    for b in range(b0, b1):
+        drx = np.float32(pax - pos[b, 0])
+        dry = np.float32(pay - pos[b, 1]) if dim3 else zero
+        drz = np.float32(paz - pos[b, 2])
+        if dim3:
+            rr2 = drx * drx + dry * dry + drz * drz
+        else:
+            rr2 = drx * drx + drz * drz
+        if rr2 <= fourh2 and rr2 >= ALMOSTZERO:
+            fac = kernel_fac(rr2, cte, kernel)
+            frx = fac * drx
+            frz = fac * drz
+            massb = cte[C_MASSF]
+            if floating:
+                if ptype[b] == TYPE_FLOATING:
+                    massb = mass[b]
+            rhob = rho[b]
+            dvx = vax - vel[b, 0]
+            dvz = vaz - vel[b, 2]
+            if dim3:
+                fry = fac * dry
+                dvy = vay - vel[b, 1]
+                arp += massb * (dvx * frx + dvy * fry + dvz * frz) * (rhoa / rhob)
+                dot = drx * dvx + dry * dvy + drz * dvz
+            else:
+                arp += massb * (dvx * frx + dvz * frz) * (rhoa / rhob)
+                dot = drx * dvx + drz * dvz
+            dot_rr2 = dot / (rr2 + eta2)
+            if dot_rr2 > visc:
+                visc = dot_rr2
+    return arp, visc
+
+
+_PASS_CACHE: dict = {}
+
+
+def make_passes(dim3: bool, kernel: int, visco_kind: int, ddt: int, floating: bool):
+    """Compiled ``(fluid_pass, bound_pass)`` for one feature set (built once, cached on disk).
+
+    ``fluid_pass(npb, npt, pos, vel, rho, press, ptype, mass, cell, beginb, beginf, ncx, ncy,
+    ncz, cte, ace, ar, viscdt)`` writes ``ace[a]``, ``ar[a]`` and ``viscdt[a]`` for
+    ``a in [npb, npt)``; ``bound_pass(npb, pos, vel, rho, ptype, mass, cell, beginf, ncx, ncy,
+    ncz, cte, ar, viscdt)`` writes ``ar`` and ``viscdt`` of ``[0, npb)``.  ``cell`` holds the
+    (cx, cy, cz) cell of every particle, ``beginb``/``beginf`` the first index of every cell in
+    the boundary / fluid block (length ncells+1, cell index ``cx + ncx*(cy + ncy*cz)``).
+    Summation grouping as DualSPHysics: ``ace = ff + fb``, ``rhodot = (ff + fb) + (Dff + Dfb)``.
+    """
+    key = (bool(dim3), int(kernel), int(visco_kind), int(ddt), bool(floating))
+    if key not in _PASS_CACHE:
+        _PASS_CACHE[key] = _build_passes(*key)
+    return _PASS_CACHE[key]
+
+
+def _build_passes(dim3, kernel, visco_kind, ddt, floating):
+    @njit(cache=True, parallel=True)
+    def fluid_pass(npb, npt, pos, vel, rho, press, ptype, mass, cell, beginb, beginf, ncx, ncy, ncz,
+                   cte, ace, ar, viscdt):
+        zero = np.float32(0.0)
+        for a in prange(npb, npt):
+            pax = pos[a, 0]
+            pay = pos[a, 1]
+            paz = pos[a, 2]
+            vax = vel[a, 0]
+            vay = vel[a, 1]
+            vaz = vel[a, 2]
+            rhoa = rho[a]
+            pra = press[a]
+            cx = cell[a, 0]
+            cy = cell[a, 1]
+            cz = cell[a, 2]
+            x0 = max(cx - 1, 0)
+            x1 = min(cx + 1, ncx - 1)
+            y0 = max(cy - 1, 0) if dim3 else 0
+            y1 = min(cy + 1, ncy - 1) if dim3 else 0
+            z0 = max(cz - 1, 0)
+            z1 = min(cz + 1, ncz - 1)
+            # A floating particle never gets density diffusion.
+            cancel = floating and ptype[a] == TYPE_FLOATING
+            ff = (zero, zero, zero, zero, zero, zero, cancel)
+            for z in range(z0, z1 + 1):
+                for y in range(y0, y1 + 1):
+                    base = ncx * (y + ncy * z)
+                    ff = _fluid_range(beginf[base + x0], beginf[base + x1 + 1], pax, pay, paz, vax, vay,
+                                      vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte, ff, dim3,
+                                      kernel, visco_kind, ddt, floating, False)
+            fb = (zero, zero, zero, zero, zero, zero, ff[6])
+            for z in range(z0, z1 + 1):
+                for y in range(y0, y1 + 1):
+                    base = ncx * (y + ncy * z)
+                    fb = _fluid_range(beginb[base + x0], beginb[base + x1 + 1], pax, pay, paz, vax, vay,
+                                      vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte, fb, dim3,
+                                      kernel, visco_kind, ddt, floating, True)
+            ace[a, 0] = ff[0] + fb[0]
+            ace[a, 1] = (ff[1] + fb[1]) if dim3 else zero
+            ace[a, 2] = ff[2] + fb[2]
+            arp = ff[3] + fb[3]
+            if ddt != 0 and not fb[6]:
+                arp += ff[4] + fb[4]
+            ar[a] = arp
+            viscdt[a] = max(ff[5], fb[5])
+
+    @njit(cache=True, parallel=True)
+    def bound_pass(npb, pos, vel, rho, ptype, mass, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt):
+        zero = np.float32(0.0)
+        for a in prange(npb):
+            cx = cell[a, 0]
+            cy = cell[a, 1]
+            cz = cell[a, 2]
+            x0 = max(cx - 1, 0)
+            x1 = min(cx + 1, ncx - 1)
+            y0 = max(cy - 1, 0) if dim3 else 0
+            y1 = min(cy + 1, ncy - 1) if dim3 else 0
+            arp = zero
+            visc = zero
+            for z in range(max(cz - 1, 0), min(cz + 1, ncz - 1) + 1):
+                for y in range(y0, y1 + 1):
+                    base = ncx * (y + ncy * z)
+                    arp, visc = _bound_range(beginf[base + x0], beginf[base + x1 + 1], pos[a, 0],
+                                             pos[a, 1], pos[a, 2], vel[a, 0], vel[a, 1], vel[a, 2],
+                                             rho[a], pos, vel, rho, ptype, mass, cte, arp, visc,
+                                             dim3, kernel, floating)
+            ar[a] = arp
+            viscdt[a] = visc
+
+    return fluid_pass, bound_pass

@@ -1,0 +1,134 @@
+"""Cell division: sort particles by cell and build the cell begin tables (solver-numerics.md §7).
+
+Cells have size Scell = 2h on the map grid starting at MapPosMin; cell of a particle
+:math:`c_i=\\lfloor(x_i-\\text{MapPosMin}_i)/\\text{Scell}\\rfloor`, linear index
+``cx + ncx*(cy + ncy*cz)`` (x fastest).  The sort is a sequential stable counting sort into the
+boxes: boundary (fixed+moving) cells, fluid-block (floating+fluid) cells, then excluded
+particles.  Within a cell particles keep their previous order, so neighbour order (and therefore
+every float sum) is reproducible.  DualSPHysics sorts relative to a cell domain shrunk to the
+fluid extent ±1 cell; cells are indexed on the whole map here, which gives the same
+lexicographic (z, y, x) order, and boundary particles outside that cell domain go to an "ignore"
+box after the boundary cells, as in DualSPHysics (they have no fluid neighbour within 2h).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+
+@njit(cache=True, parallel=True)
+def compute_cells(pos: np.ndarray, n: int, mapmin: np.ndarray, scell: float, ncx: int, ncy: int,
+                  ncz: int, cell: np.ndarray) -> None:
+    """Cell (cx, cy, cz) of each of the first ``n`` particles, clipped to the map grid."""
+    for p in prange(n):
+        cx = int((pos[p, 0] - mapmin[0]) / scell)
+        cy = int((pos[p, 1] - mapmin[1]) / scell)
+        cz = int((pos[p, 2] - mapmin[2]) / scell)
+        cell[p, 0] = min(max(cx, 0), ncx - 1)
+        cell[p, 1] = min(max(cy, 0), ncy - 1)
+        cell[p, 2] = min(max(cz, 0), ncz - 1)
+
+
+@njit(cache=True)
+def cell_domain(npb: int, npt: int, cell: np.ndarray) -> np.ndarray:
+    """DualSPHysics' cell domain: (3, 2) array of the first and last cell per axis (§7).
+
+    Per axis: lower = max(min(bmin, fmin), fmin-1), upper = min(max(bmax, fmax), fmax+1) where
+    b/f are the boundary / fluid-block cell extents.  Gives the "Cells" column of Run.out and
+    the DomainMin/DomainMax of the Part files.
+    """
+    out = np.zeros((3, 2), dtype=np.int64)
+    for ax in range(3):
+        bmin = 1 << 30
+        bmax = -1
+        fmin = 1 << 30
+        fmax = -1
+        for p in range(npb):
+            bmin = min(bmin, cell[p, ax])
+            bmax = max(bmax, cell[p, ax])
+        for p in range(npb, npt):
+            fmin = min(fmin, cell[p, ax])
+            fmax = max(fmax, cell[p, ax])
+        if fmax < 0:
+            out[ax, 0], out[ax, 1] = bmin, bmax
+        else:
+            out[ax, 0] = max(min(bmin, fmin), fmin - 1)
+            out[ax, 1] = min(max(bmax, fmax), fmax + 1)
+    return out
+
+
+@njit(cache=True)
+def counting_sort(npb: int, npt: int, cell: np.ndarray, outcode: np.ndarray, ncx: int, ncy: int,
+                  ncz: int, perm: np.ndarray, beginb: np.ndarray, beginf: np.ndarray) -> int:
+    """Stable counting sort of particles ``[0, npt)`` into boxes (solver-numerics §7).
+
+    Boxes in order: boundary cells, boundary particles outside the cell domain (the "ignore"
+    box, see :func:`cell_domain`), fluid-block cells, excluded particles.  Fills ``perm`` (new
+    index -> old index) and the begin tables (length ncells+1, absolute indices;
+    ``beginb[ncells]`` ends the boundary cells, before the ignore box).  Returns the number of
+    excluded particles (they end up at ``[npt - nout, npt)``).
+    """
+    ncells = ncx * ncy * ncz
+    nbox = 2 * ncells + 2
+    dom = cell_domain(npb, npt, cell)
+    count = np.zeros(nbox + 1, dtype=np.int64)
+    key = np.empty(npt, dtype=np.int64)
+    for p in range(npt):
+        cx = cell[p, 0]
+        cy = cell[p, 1]
+        cz = cell[p, 2]
+        if outcode[p] != 0:
+            k = 2 * ncells + 1
+        elif p < npb:
+            if (cx < dom[0, 0] or cx > dom[0, 1] or cy < dom[1, 0] or cy > dom[1, 1]
+                    or cz < dom[2, 0] or cz > dom[2, 1]):
+                k = ncells
+            else:
+                k = cx + ncx * (cy + ncy * cz)
+        else:
+            k = ncells + 1 + cx + ncx * (cy + ncy * cz)
+        key[p] = k
+        count[k + 1] += 1
+    for k in range(nbox):
+        count[k + 1] += count[k]
+    for k in range(ncells + 1):
+        beginb[k] = count[k]
+        beginf[k] = count[ncells + 1 + k]
+    nout = npt - count[2 * ncells + 1]
+    for p in range(npt):
+        k = key[p]
+        perm[count[k]] = p
+        count[k] += 1
+    return nout
+
+
+class CellGrid:
+    """The map grid of cells of size Scell over the simulation domain.
+
+    Parameters
+    ----------
+    mapmin, mapmax : (3,) float64 corners of the simulation domain (MapRealPosMin/Max).
+    scell : cell size (2h).
+    """
+
+    def __init__(self, mapmin: np.ndarray, mapmax: np.ndarray, scell: float):
+        self.mapmin = np.asarray(mapmin, dtype=np.float64)
+        self.mapmax = np.asarray(mapmax, dtype=np.float64)
+        self.scell = float(scell)
+        size = self.mapmax - self.mapmin
+        self.ncells3 = np.maximum(np.ceil(size / self.scell).astype(np.int64), 1)
+        self.ncx, self.ncy, self.ncz = (int(v) for v in self.ncells3)
+        self.ncells = self.ncx * self.ncy * self.ncz
+        self.beginb = np.zeros(self.ncells + 1, dtype=np.int64)
+        self.beginf = np.zeros(self.ncells + 1, dtype=np.int64)
+
+    def divide(self, npb: int, npt: int, pos: np.ndarray, outcode: np.ndarray, cell: np.ndarray,
+               perm: np.ndarray) -> int:
+        """Compute cells and the sorting permutation of ``[0, npt)``; returns the excluded count.
+
+        After the caller gathers every particle array with ``perm[:npt]`` the begin tables
+        ``beginb`` / ``beginf`` are valid (``cell`` must be gathered too).
+        """
+        compute_cells(pos, npt, self.mapmin, self.scell, self.ncx, self.ncy, self.ncz, cell)
+        return counting_sort(npb, npt, cell, outcode, self.ncx, self.ncy, self.ncz, perm,
+                             self.beginb, self.beginf)

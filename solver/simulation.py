@@ -1,0 +1,260 @@
+"""The solver's main loop (solver-numerics.md §3.1), read as its phases.
+
+load (Case.xml + Case.bi4) -> divide cells -> [interact -> integrate] -> move bodies ->
+divide (exclusions) -> record (parts, gauges, logs).  Symplectic does two interactions and two
+divisions per step, Verlet one of each.
+"""
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dsph.casexml import CaseXml
+from dsph.errors import DsphError
+from solver import integrators as integ
+from solver.config import RunConfig
+from solver.eos import compute_pressure
+from solver.interaction import C_RHO0, make_passes, pack_constants
+from solver.neighbours import CellGrid, cell_domain
+from solver.state import ParticleState
+from solver.timestep import TimeStep, max_norm, max_value
+
+TYPE_FLOATING = 2
+
+
+class SimulationAbort(DsphError):
+    """The run cannot go on (boundary particle lost, NaN); the last good part is saved."""
+
+
+@dataclass
+class Excluded:
+    """Particles excluded since the last saved part."""
+
+    idp: list = field(default_factory=list)
+    pos: list = field(default_factory=list)
+    vel: list = field(default_factory=list)
+    rho: list = field(default_factory=list)
+    motive: list = field(default_factory=list)
+
+    def add(self, st: ParticleState, i0: int, i1: int) -> None:
+        self.idp.append(st.idp[i0:i1].copy())
+        self.pos.append(st.pos[i0:i1].copy())
+        self.vel.append(st.vel[i0:i1].copy())
+        self.rho.append(st.rho[i0:i1].copy())
+        self.motive.append(st.outcode[i0:i1].copy())
+
+    def take(self):
+        """Concatenated arrays (idp, pos, vel, rho, motive), then reset."""
+        if not self.idp:
+            out = (np.zeros(0, np.uint32), np.zeros((0, 3)), np.zeros((0, 3), np.float32),
+                   np.zeros(0, np.float32), np.zeros(0, np.uint8))
+        else:
+            out = tuple(np.concatenate(v) for v in (self.idp, self.pos, self.vel, self.rho, self.motive))
+        self.__init__()
+        return out
+
+
+class Simulation:
+    """A run of the solver on one case.
+
+    Parameters
+    ----------
+    case : Case.xml model; particles : Case.bi4 data (``dsph.files.PartData``).
+    cfg : resolved configuration; motion : ``solver.motion.MotionSystem`` or None.
+    """
+
+    def __init__(self, case: CaseXml, particles, cfg: RunConfig, motion=None):
+        self.case = case
+        self.cfg = cfg
+        self.motion = motion
+        p = cfg.params
+        if int(p["Boundary"]) != 1:
+            raise DsphError("mDBC (Boundary=2) is not supported by pydsph yet; use DBC", element="Boundary")
+        if case.nfloat:
+            raise DsphError("floating bodies are not supported by this solver build yet",
+                            element="floating")
+        self.dim3 = cfg.dim3
+        self.floating = case.nfloat > 0
+        self.kernel = int(p["Kernel"])
+        self.visco_kind = int(p["ViscoTreatment"])
+        self.ddt = int(p["DensityDT"])
+        self.symplectic = cfg.symplectic
+        n = case.np
+        self.npb = case.npb
+        st = ParticleState(n, self.npb, self.symplectic)
+        order = np.argsort(particles.idp, kind="stable")
+        st.idp[:] = particles.idp[order]
+        st.pos[:] = particles.pos[order]
+        st.vel[:] = particles.vel[order]
+        st.rho[:] = particles.rhop[order]
+        st.ptype[:] = case.type_of_ids(st.idp)
+        mkbound = np.zeros(len(case.blocks), dtype=np.uint16)
+        for i, b in enumerate(case.blocks):
+            mkbound[i] = b.mktype
+        blk = np.searchsorted(np.array([b.begin for b in case.blocks]), st.idp.astype(np.int64),
+                              side="right") - 1
+        st.mk[:] = mkbound[blk]
+        st.mass[:] = np.where(st.ptype == 3, cfg.massfluid, cfg.massbound)
+        if not self.dim3:
+            st.pos[:, 1] = cfg.posy2d
+        if not self.symplectic:
+            st.vel_m1[:] = st.vel
+            st.rho_m1[:] = st.rho
+        self.state = st
+        self.grid = CellGrid(cfg.mapmin, cfg.mapmax, cfg.scell)
+        self.cte = pack_constants(h=cfg.h, kernel=self.kernel, dim3=self.dim3, cs0=cfg.cs0,
+                                  visco=float(p["Visco"]), visco_bound_factor=float(p["ViscoBoundFactor"]),
+                                  ddt_value=float(p["DensityDTvalue"]), gz=float(cfg.gravity[2]), b=cfg.b,
+                                  rho0=cfg.rho0, gamma=cfg.gamma, massfluid=cfg.massfluid,
+                                  massbound=cfg.massbound)
+        self.dom = integ.pack_domain(cfg.mapmin, cfg.mapmax, cfg.movlimit, cfg.posy2d,
+                                     (float(p["RhopOutMin"]), float(p["RhopOutMax"])), cfg.rho0)
+        self.dtstep = TimeStep(cfg.h, cfg.cs0, cfg.cfl, cfg.dtmin, float(p["DtFixed"]))
+        self.dt_all = bool(int(p["DtAllParticles"]))
+        self.time = 0.0
+        self.nstep = 0
+        self.verlet_count = 0
+        self.dtpre = cfg.dtini
+        self.excluded = Excluded()
+        self.nout = {1: 0, 2: 0, 3: 0}
+        self.dt_stats: list[float] = []
+        self.compile_time = 0.0
+        self.passes = None
+
+    # -- phases ----------------------------------------------------------------------------
+    def compile(self) -> float:
+        """Build (or load from the numba cache) the interaction kernels; returns seconds."""
+        t0 = _time.perf_counter()
+        self.passes = make_passes(self.dim3, self.kernel, self.visco_kind, self.ddt, self.floating)
+        self.divide()
+        self.interact()
+        self.compile_time = _time.perf_counter() - t0
+        self.dtstep.dtmodif = 0
+        return self.compile_time
+
+    def divide(self) -> int:
+        """Cell division: exclusions leave the arrays, everything is re-sorted by cell (§7)."""
+        st = self.state
+        npt = st.np
+        out = st.outcode[:npt]
+        if out[:self.npb].any():
+            i = int(np.nonzero(out[:self.npb])[0][0])
+            raise SimulationAbort(f"boundary particle id {int(st.idp[i])} left the domain at t={self.time:g}"
+                                  f" (motive {int(out[i])}): the run cannot go on", element="boundary")
+        if self.floating and (out[self.npb:] & (st.ptype[self.npb:npt] == TYPE_FLOATING)).any():
+            raise SimulationAbort(f"a floating particle left the domain at t={self.time:g}",
+                                  element="floating")
+        nout = self.grid.divide(self.npb, npt, st.pos, st.outcode, st.cell, st.perm)
+        st.reorder(st.perm, npt)
+        if nout:
+            # outcode is not a sorted array: gather the motives of the excluded tail explicitly.
+            st.outcode[npt - nout:npt] = st.outcode[st.perm[npt - nout:npt]]
+            self.excluded.add(st, npt - nout, npt)
+            for m in (1, 2, 3):
+                self.nout[m] += int(np.count_nonzero(st.outcode[npt - nout:npt] == m))
+            st.np = npt - nout
+        st.outcode[:npt] = 0
+        return nout
+
+    def interact(self) -> float:
+        """One force computation at the current state; returns the new variable dt (§2, §3.4)."""
+        st = self.state
+        npt, npb = st.np, self.npb
+        cte = self.cte
+        compute_pressure(st.rho, npt, cte[C_RHO0], np.float32(self.cfg.b), np.float32(self.cfg.gamma),
+                         st.press)
+        velmax = max_norm(st.vel, 0 if self.dt_all else npb, npt)
+        fluid_pass, bound_pass = self.passes
+        g = self.grid
+        fluid_pass(npb, npt, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, st.cell, g.beginb,
+                   g.beginf, g.ncx, g.ncy, g.ncz, cte, st.ace, st.ar, st.viscdt)
+        bound_pass(npb, st.pos, st.vel, st.rho, st.ptype, st.mass, st.cell, g.beginf, g.ncx, g.ncy,
+                   g.ncz, cte, st.ar, st.viscdt)
+        acemax = max_norm(st.ace, npb, npt)
+        viscdtmax = max_value(st.viscdt, 0, npt)
+        try:
+            return self.dtstep.compute(float(acemax), float(velmax), float(viscdtmax))
+        except FloatingPointError as e:
+            raise SimulationAbort(f"NaN or infinite value at step {self.nstep + 1}, t={self.time:g}: {e}",
+                                  element="interaction") from None
+
+    def step(self) -> float:
+        """Advance one time step; returns its dt."""
+        st = self.state
+        cfg = self.cfg
+        if self.symplectic:
+            dt = self.dtpre
+            npt = st.np
+            st.pos_pre[:npt] = st.pos[:npt]
+            st.vel_pre[:npt] = st.vel[:npt]
+            st.rho_pre[:npt] = st.rho[:npt]
+            dt_p = self.interact()
+            integ.symplectic_predictor(self.npb, npt, dt, self.dom, cfg.gravity, st.pos_pre, st.vel_pre,
+                                       st.rho_pre, st.ace, st.ar, st.ptype, st.pos, st.vel, st.rho,
+                                       st.outcode, self.dim3, self.floating)
+            self.divide()
+            npt = st.np
+            dt_c = self.interact()
+            integ.symplectic_corrector(self.npb, npt, dt, self.dom, cfg.gravity, st.pos_pre, st.vel_pre,
+                                       st.rho_pre, st.ace, st.ar, st.ptype, st.ace, st.pos, st.vel, st.rho,
+                                       st.outcode, self.dim3, self.floating, False)
+            self.dtpre = min(dt_p, dt_c)
+        else:
+            dt = self.interact()
+            npt = st.np
+            self.verlet_count += 1
+            if self.verlet_count < int(cfg.p("VerletSteps")):
+                vel_base, rho_base, dtmul = st.vel_m1, st.rho_m1, 2.0 * dt
+            else:
+                vel_base, rho_base, dtmul = st.vel, st.rho, dt
+                self.verlet_count = 0
+            integ.verlet_fluid(self.npb, npt, dt, dtmul, self.dom, cfg.gravity, st.pos, st.vel, st.rho,
+                               vel_base, rho_base, st.ace, st.ar, st.ptype, st.ace, st.outcode, st.vel_new,
+                               st.rho_new, self.dim3, self.floating, False)
+            integ.update_bound_density(self.npb, dtmul, rho_base, st.ar, np.float32(cfg.rho0), st.vel_new,
+                                       st.rho_new)
+            # Rotate: state n becomes n-1, the new state becomes current.
+            st.vel_m1, st.vel, st.vel_new = st.vel, st.vel_new, st.vel_m1
+            st.rho_m1, st.rho, st.rho_new = st.rho, st.rho_new, st.rho_m1
+        if self.motion is not None:
+            self.move_bodies(self.time, dt)
+        self.divide()
+        self.time += dt
+        self.nstep += 1
+        self.dt_stats.append(dt)
+        return dt
+
+    def move_bodies(self, t: float, dt: float) -> None:
+        """Apply the forced motion of [t, t+dt] to the moving boundaries (RunMotion, §5)."""
+        from solver.motion import move_particles
+
+        st = self.state
+        npb = self.npb
+        for ms in self.motion.step(t, dt):
+            sel = np.nonzero((st.mk[:npb] == ms.mk) & (st.ptype[:npb] == 1))[0]
+            newpos, vel = move_particles(ms, st.pos[sel], dt, not self.dim3)
+            disp = newpos - st.pos[sel]
+            over = np.abs(disp.astype(np.float32)) > np.float32(self.cfg.movlimit)
+            lo, hi = self.cfg.mapmin, self.cfg.mapmax
+            out = ((newpos < lo) | (newpos >= hi)).any(axis=1) | np.isnan(newpos).any(axis=1)
+            st.outcode[sel[over.any(axis=1)]] = 3
+            st.outcode[sel[out]] = 1
+            if not self.dim3:
+                newpos[:, 1] = self.cfg.posy2d
+            st.pos[sel] = newpos
+            st.vel[sel] = vel
+
+    # -- views -------------------------------------------------------------------------------
+    def domain_box(self) -> tuple[np.ndarray, np.ndarray, int]:
+        """Cell-domain corners and its number of cells (DomainMin/Max, "Cells")."""
+        st = self.state
+        cd = cell_domain(self.npb, st.np, st.cell)
+        lo = self.cfg.mapmin + cd[:, 0] * self.cfg.scell
+        hi = self.cfg.mapmin + (cd[:, 1] + 1) * self.cfg.scell
+        return lo, hi, int(np.prod(cd[:, 1] - cd[:, 0] + 1))
+
+    def finished(self, tmax: float) -> bool:
+        return self.time >= tmax or not math.isfinite(self.time)
