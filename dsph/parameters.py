@@ -171,6 +171,9 @@ PARAMETERS: dict[str, Parameter] = {p.key: p for p in [
     _p("ShiftAdvALE", int, 0, "", "Advanced shifting: ALE formulation", choices=_ONOFF),
     _p("ShiftAdvNCPress", int, 0, "", "Advanced shifting: non-conservative pressure formulation",
        choices=_ONOFF),
+    _p("DivCleanKp", float, None, "",
+       "Divergence cleaning coefficient (only in builds with divergence cleaning; Symplectic only)",
+       minimum=0),
     _p("RigidAlgorithm", int, 1, "", "Rigid Algorithm 0:collision-free, 1:SPH, 2:DEM, 3:Chrono",
        choices={0: "Collision-Free", 1: "SPH", 2: "DEM", 3: "CHRONO"}),
     _p("FtPause", float, 0.0, "s", "Time to freeze the floatings at simulation start (warmup)",
@@ -197,9 +200,9 @@ PARAMETERS: dict[str, Parameter] = {p.key: p for p in [
     _p("MinFluidStop", float, 0.0, "",
        "Minimum fraction of the initial fluid particles to keep the simulation running (0: off)",
        minimum=0, maximum=1),
-    _p("PartsOutMax", float, 1.0, "",
-       "%/100 of fluid particles allowed to be excluded from domain", deprecated=True,
-       minimum=0, maximum=1),
+    _p("PartsOutMax", float, None, "",
+       "%/100 of fluid particles allowed to be excluded from domain (5.4 ignores it: use MinFluidStop)",
+       deprecated=True, minimum=0, maximum=1),
     _p("SaveExtraParts", str, None, "", "Saves extra data for restart every n PARTs or a list"),
     *_PERIODIC_INC,
     *_PERIODIC_2AXES,
@@ -250,11 +253,10 @@ def _const(values: dict[str, Value], word: str) -> Callable[[Sequence[str]], dic
     return conv
 
 
-def _one(key: str, word: str, default: str | None = None, **fixed: Value):
+def _one(key: str, word: str, default: str | None = None):
     def conv(texts: Sequence[str]) -> dict[str, Value]:
         _nargs(texts, 0 if default is not None else 1, 1, word)
-        text = texts[0] if texts else default
-        return {**fixed, key: _num(key, text, word)}
+        return {key: _num(key, texts[0] if texts else default, word)}
     return conv
 
 
@@ -549,28 +551,26 @@ def _f32(v: float) -> str:
     return f"{float(np.float32(v)):.7g}"
 
 
-def _f64(v: float) -> str:
-    """A double as DualSPHysics prints it (fun::RealStr: 16 significant digits)."""
-    return f"{float(v):.16g}"
-
-
 def format_runout(resolved: Mapping[str, Value], floating_count: int = 0) -> list[str]:
     """The parameter lines of Run.out's "Simulation parameters" block, in the solver's order.
 
-    Names and value styles follow the solver fixtures' Run.out (``StepAlgorithm="Symplectic"``,
-    ``  Visco=0.01``, ``TimePart=0.05``, booleans ``True``/``False``). Derived constants (kernel
-    coefficients after the Kernel line, Dp, KernelH, CteB, Cs0, DtIni, DtMin, masses, case counts)
-    are the solver's, which prints them between these lines.
+    Follows ``JSph::VisuConfig`` of DualSPHysics 5.4 and the solver fixtures' Run.out: names
+    (``StepAlgorithm="Symplectic"``), floats with 7 significant digits (``  Visco=0.01``), TimeMax and
+    TimePart with ``%g``, booleans ``True``/``False``. Lines of derived values (kernel coefficients
+    after the Kernel line, FtConstraints, case counts, Dp, KernelH, CteB, Cs0, DtIni, DtMin, masses,
+    Gravity) are the solver's, which prints them between these lines.
     """
     def name(key: str) -> str:
         return PARAMETERS[key].choices[int(resolved[key])]
 
-    def tf(key: str) -> str:
-        return "True" if int(resolved[key]) else "False"
+    def tf(value: Value) -> str:
+        return "True" if int(value) else "False"
 
-    lines = [f"SavePosDouble={tf('SavePosDouble')}", f'Boundary="{name("Boundary")}"']
+    lines = [f"SavePosDouble={tf(resolved['SavePosDouble'])}", f'Boundary="{name("Boundary")}"']
     if int(resolved["Boundary"]) == 2:
-        lines.append(f'  SlipMode="{name("SlipMode")}"')
+        noslip = int(resolved["SlipMode"]) >= 2
+        lines += [f'  SlipMode="{name("SlipMode")}"', f"  mDBC-Corrector={tf(noslip)}",
+                  f"  No Penetration={tf(noslip and int(resolved['NoPenetration']))}"]
     lines.append(f'StepAlgorithm="{name("StepAlgorithm")}"')
     if int(resolved["StepAlgorithm"]) == 1:
         lines.append(f"  VerletSteps={int(resolved['VerletSteps'])}")
@@ -582,20 +582,20 @@ def format_runout(resolved: Mapping[str, Value], floating_count: int = 0) -> lis
     if int(resolved["DensityDT"]):
         lines.append(f"  DensityDiffusionValue={_f32(resolved['DensityDTvalue'])}")
     lines.append(f'Shifting="{name("Shifting")}"')
-    if int(resolved["Shifting"]):
-        lines += [f"  ShiftCoef={_f32(resolved['ShiftCoef'])}", f"  ShiftTFS={_f32(resolved['ShiftTFS'])}"]
     rigid = name("RigidAlgorithm") if floating_count else "None"
     lines += [f'RigidAlgorithm="{rigid}"', f"FloatingCount={floating_count}"]
     if floating_count:
-        lines += [f"FtPause={_f32(resolved['FtPause'])}", f"FtIgnoreRadius={tf('FtIgnoreRadius')}"]
+        lines += [f"FtPause={_f32(resolved['FtPause'])}", f"FtIgnoreRadius={tf(resolved['FtIgnoreRadius'])}"]
+    lines += [f"DtAllParticles={tf(resolved['DtAllParticles'])}",
+              f"TimeMax={float(resolved['TimeMax']):g}",
+              f"TimePart={float(resolved['TimeOut']):g}"]
+    if float(resolved["TimeOutExtra"]) >= 0:
+        lines.append(f"TimePartExtra={float(resolved['TimeOutExtra']):g}")
     rhopout = float(resolved["RhopOutMin"]) < float(resolved["RhopOutMax"])
-    lines += [f"DtAllParticles={tf('DtAllParticles')}",
-              f"TimeMax={_f64(resolved['TimeMax'])}",
-              f"TimePart={_f64(resolved['TimeOut'])}",
-              f"RhopOut={'True' if rhopout else 'False'}",
-              f"RhopOutMin={_f32(resolved['RhopOutMin'])}",
-              f"RhopOutMax={_f32(resolved['RhopOutMax'])}",
-              f"WrnPartsOut={tf('WrnPartsOut')}",
+    lines.append(f"RhopOut={tf(rhopout)}")
+    if rhopout:
+        lines += [f"RhopOutMin={_f32(resolved['RhopOutMin'])}", f"RhopOutMax={_f32(resolved['RhopOutMax'])}"]
+    lines += [f"WrnPartsOut={tf(resolved['WrnPartsOut'])}",
               f"MinFluidStop={_f32(resolved['MinFluidStop'])}"]
     return lines
 
