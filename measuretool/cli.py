@@ -18,13 +18,13 @@ from pathlib import Path
 import numba
 import numpy as np
 
+from dsph.cells import build_cell_list
 from dsph.errors import DsphError, cli_entry
 from dsph.files import read_part
 from dsph.kernels import KernelConstants
 from measuretool import hvars as hv
 from measuretool.csvout import MeasureCsv
 from measuretool.interpolate import kernel_sums, shepard
-from measuretool.neighbours import build_cells
 from measuretool.points import PointSet, parse_points_def, read_points_file, read_points_pos
 from measuretool.track import Tracker
 from partvtk import vtkout
@@ -186,9 +186,10 @@ def _measure_part(run: _Run, k: int, path: Path, blocks, tracker: Tracker | None
     src = {"vel.x": vel[:, 0], "vel.y": vel[:, 1], "vel.z": vel[:, 2], "rhop": rhop,
            "press": pressure(rhop, head.b, head.rhop0, head.gamma), "mass": mass, "vol": vol}
     points = _points_of_part(cfg, k, tracker, part, ptype, mk)
-    cells = build_cells(part.pos[keep], float(run.kernel.kernel_size))
+    pos = part.pos[keep]
+    cells = build_cell_list(pos, run.kernel.dim, size=float(run.kernel.kernel_size))
     values = np.stack([src[s] for s in _SOURCES], axis=1).astype(np.float32)
-    kc, sums = kernel_sums(points, cells, vol, values, run.kernel)
+    kc, sums = kernel_sums(points, cells, pos, vol, values, run.kernel)
     kclimit = 0.5 if cfg.kclimit is None else cfg.kclimit
     res = shepard(kc, sums, kclimit, cfg.kcdummy, cfg.kcusedummy)
     col = {s: res[:, i] for i, s in enumerate(_SOURCES)}
@@ -198,7 +199,7 @@ def _measure_part(run: _Run, k: int, path: Path, blocks, tracker: Tracker | None
     for key in cfg.vars:
         run.csvs[key].add(part.cpart, part.time, out[key])
     if run.elev is not None:
-        kc_lines = [kernel_sums(points[line], cells, vol, values[:, :0], run.kernel)[0]
+        kc_lines = [kernel_sums(points[line], cells, pos, vol, values[:, :0], run.kernel)[0]
                     for line in run.lines]
         run.elev.add(part.cpart, part.time, [points[line, 2] for line in run.lines], kc_lines)
     if cfg.savevtk is not None:
