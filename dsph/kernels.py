@@ -52,7 +52,8 @@ class KernelConstants:
     h : smoothing length (float32).
     kernel_size, kernel_size2 : support 2h and (2h)^2.
     awen, bwenh : Wendland :math:`\\alpha_D` and :math:`\\beta_D`.
-    cubic_a2, cubic_aa : cubic :math:`\\alpha_D` and :math:`A=\\alpha_D/h`.
+    cubic_a1, cubic_a2, cubic_aa : cubic :math:`\\alpha_D h^{dim}`, :math:`\\alpha_D`,
+        :math:`A=\\alpha_D/h`.
     cubic_a24, cubic_c1, cubic_d1, cubic_c2 : :math:`\\alpha_D/4`, :math:`-3A`, :math:`9A/4`, :math:`-3A/4`.
     cubic_od_wdeltap : :math:`1/W(q=2/3)` for the tensile correction.
     """
@@ -63,6 +64,7 @@ class KernelConstants:
     kernel_size2: np.float32
     awen: np.float32
     bwenh: np.float32
+    cubic_a1: np.float32
     cubic_a2: np.float32
     cubic_aa: np.float32
     cubic_a24: np.float32
@@ -86,17 +88,40 @@ class KernelConstants:
             raise ValueError(f"h must be positive, not {h}")
         f32 = np.float32
         hd = float(f32(h))  # the solver keeps h as float and computes constants in double from it
-        a2 = CUBIC_ALPHA[dim] / hd ** dim
-        aa = a2 / hd
+
+        def hpow(n: int) -> float:
+            # h*h*...*h left to right, as FunSphKernel.h writes it (hd**n may round differently)
+            out = hd
+            for _ in range(n - 1):
+                out *= hd
+            return out
+
+        a1 = CUBIC_ALPHA[dim]
+        a2 = a1 / hpow(dim)
+        aa = a1 / hpow(dim + 1)
         q = CUBIC_TENSIL_Q
         wdeltap = a2 * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
         ks = KERNEL_SUPPORT_FACTOR * hd
         return cls(dim=dim, h=f32(hd), kernel_size=f32(ks), kernel_size2=f32(ks * ks),
-                   awen=f32(WENDLAND_AWEN[dim] / hd ** dim),
-                   bwenh=f32(WENDLAND_BWENH[dim] / hd ** (dim + 2)),
-                   cubic_a2=f32(a2), cubic_aa=f32(aa), cubic_a24=f32(0.25 * a2), cubic_c1=f32(-3.0 * aa),
-                   cubic_d1=f32(9.0 * aa / 4.0), cubic_c2=f32(-3.0 * aa / 4.0),
+                   awen=f32(WENDLAND_AWEN[dim] / hpow(dim)), bwenh=f32(WENDLAND_BWENH[dim] / hpow(dim + 2)),
+                   cubic_a1=f32(a1), cubic_a2=f32(a2), cubic_aa=f32(aa), cubic_a24=f32(0.25 * a2),
+                   cubic_c1=f32(-3.0 * aa), cubic_d1=f32(9.0 * aa / 4.0), cubic_c2=f32(-3.0 * aa / 4.0),
                    cubic_od_wdeltap=f32(1.0 / wdeltap))
+
+    def runout_lines(self, kernel: int) -> list[str]:
+        """The constant lines Run.out prints after ``Kernel=`` (fsph::GetKernelConfig), 7 digits.
+
+        ``kernel`` is the ``Kernel`` parameter: 1 cubic spline, 2 Wendland.
+        """
+        if kernel == 2:
+            names = [("Wendland.awen", self.awen), ("Wendland.bwenh", self.bwenh)]
+        elif kernel == 1:
+            names = [("Cubic.a1", self.cubic_a1), ("Cubic.aa", self.cubic_aa), ("Cubic.a24", self.cubic_a24),
+                     ("Cubic.c1", self.cubic_c1), ("Cubic.c2", self.cubic_c2), ("Cubic.d1", self.cubic_d1),
+                     ("Cubic.od_wdeltap", self.cubic_od_wdeltap)]
+        else:
+            raise ValueError(f"kernel must be 1 (cubic) or 2 (Wendland), not {kernel}")
+        return [f"  {n}={float(v):.7g}" for n, v in names]
 
 
 @njit(cache=True)

@@ -147,7 +147,7 @@ PARAMETERS: dict[str, Parameter] = {p.key: p for p in [
     _p("VerletSteps", int, 40, "", "Verlet only: Number of steps to apply Euler timestepping",
        minimum=0),
     _p("Kernel", int, 2, "", "Interaction Kernel 1:Cubic Spline, 2:Wendland",
-       choices={1: "Cubic", 2: "Wendland"}),
+       choices={1: "CubicSpline", 2: "Wendland"}),
     _p("ViscoTreatment", int, 1, "", "Viscosity formulation 1:Artificial, 2:Laminar+SPS, 3:Laminar",
        choices={1: "Artificial", 2: "Laminar+SPS", 3: "Laminar"}),
     _p("Visco", float, None, "-, m^2/s",
@@ -551,14 +551,16 @@ def _f32(v: float) -> str:
     return f"{float(np.float32(v)):.7g}"
 
 
-def format_runout(resolved: Mapping[str, Value], floating_count: int = 0) -> list[str]:
+def format_runout(resolved: Mapping[str, Value], floating_count: int = 0,
+                  kernel_lines: Sequence[str] = ()) -> list[str]:
     """The parameter lines of Run.out's "Simulation parameters" block, in the solver's order.
 
     Follows ``JSph::VisuConfig`` of DualSPHysics 5.4 and the solver fixtures' Run.out: names
     (``StepAlgorithm="Symplectic"``), floats with 7 significant digits (``  Visco=0.01``), TimeMax and
-    TimePart with ``%g``, booleans ``True``/``False``. Lines of derived values (kernel coefficients
-    after the Kernel line, FtConstraints, case counts, Dp, KernelH, CteB, Cs0, DtIni, DtMin, masses,
-    Gravity) are the solver's, which prints them between these lines.
+    TimePart with ``%g``, booleans ``True``/``False``. ``kernel_lines`` (the kernel coefficients,
+    :meth:`dsph.kernels.KernelConstants.runout_lines`) follow the Kernel line. Other derived values
+    (FtConstraints, case counts, Dp, KernelH, CteB, Cs0, DtIni, DtMin, masses, Gravity) are the
+    solver's, which prints them between these lines.
     """
     def name(key: str) -> str:
         return PARAMETERS[key].choices[int(resolved[key])]
@@ -574,7 +576,7 @@ def format_runout(resolved: Mapping[str, Value], floating_count: int = 0) -> lis
     lines.append(f'StepAlgorithm="{name("StepAlgorithm")}"')
     if int(resolved["StepAlgorithm"]) == 1:
         lines.append(f"  VerletSteps={int(resolved['VerletSteps'])}")
-    lines += [f'Kernel="{name("Kernel")}"',
+    lines += [f'Kernel="{name("Kernel")}"', *kernel_lines,
               f'Viscosity="{name("ViscoTreatment")}"',
               f"  Visco={_f32(resolved['Visco'])}",
               f"  ViscoBoundFactor={_f32(resolved['ViscoBoundFactor'])}",

@@ -109,6 +109,18 @@ def test_constants_equal_solver_runout(case):
     assert f"{float(kc.awen):.7g}" == re.search(r"Wendland\.awen=(\S+)", text).group(1)
     assert f"{float(kc.bwenh):.7g}" == re.search(r"Wendland\.bwenh=(\S+)", text).group(1)
     assert f"{float(kc.kernel_size):.7g}" == re.search(r"^KernelSize=(\S+)", text, re.M).group(1)
+    lines = text.splitlines()
+    i = lines.index('Kernel="Wendland"')
+    assert lines[i + 1:i + 3] == kc.runout_lines(2)
+
+
+def test_cubic_runout_lines():
+    kc = KernelConstants.compute(0.5, 2)
+    names = [ln.split("=")[0] for ln in kc.runout_lines(1)]
+    assert names == ["  Cubic.a1", "  Cubic.aa", "  Cubic.a24", "  Cubic.c1", "  Cubic.c2", "  Cubic.d1",
+                     "  Cubic.od_wdeltap"]
+    with pytest.raises(ValueError):
+        kc.runout_lines(3)
 
 
 def test_float32_arguments_give_float32_arithmetic():

@@ -9,6 +9,7 @@ from conftest import FIXTURES
 from dsph import parameters as P
 from dsph.casexml import read_casexml
 from dsph.errors import DsphError
+from dsph.kernels import KernelConstants
 
 MINIMAL = {"Visco": "0.01", "TimeMax": "0.05", "TimeOut": "0.01"}
 SOLVER_CASES = ["cylinder_entry_2d", "cylinder_fall_2d", "dambreak_2d"]
@@ -148,7 +149,10 @@ def test_domain_rule_parsing():
 def test_runout_lines_appear_in_solver_order(case):
     """Every line we print for the parameters is in the real Run.out, in the same order."""
     c = read_casexml(FIXTURES / "gencase" / case / "Case.xml")
-    lines = P.format_runout(c.resolved_parameters(), floating_count=len(c.floatings))
+    r = c.resolved_parameters()
+    kernel_lines = KernelConstants.compute(c.constants.h, c.dim).runout_lines(r["Kernel"])
+    lines = P.format_runout(r, floating_count=len(c.floatings), kernel_lines=kernel_lines)
+    assert lines[lines.index('Kernel="Wendland"') + 1].startswith("  Wendland.awen=")
     real = _runout(case).splitlines()
     block = real[real.index("**2D-Simulation parameters:"):]
     pos = 0
