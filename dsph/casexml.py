@@ -408,6 +408,7 @@ class CaseXml:
     parameters : ``<parameter>`` items in file order.
     domain : the ``<simulationdomain>`` rule (None when absent).
     particle_box : (posmin, posmax) of all particles (``<_summary><positions>``), None if unknown.
+    properties : ``<particles><properties>`` (DEM/Chrono materials and their mk links), kept verbatim.
     casedef, special, uservars, motion, vtkout : kept elements (None when absent; ``motion`` None
         is written as ``<motion />``).
     app, date : ``<case app= date=>``.
@@ -424,6 +425,7 @@ class CaseXml:
     parameters: list[ParameterItem] = field(default_factory=list)
     domain: prm.SimulationDomain | None = None
     particle_box: tuple[Vec3, Vec3] | None = None
+    properties: etree._Element | None = None
     casedef: etree._Element | None = None
     special: etree._Element | None = None
     uservars: etree._Element | None = None
@@ -649,6 +651,8 @@ class CaseXml:
             bel = _sub(el, b.kind, attrs)
             if b.floating is not None:
                 b.floating._write(bel)
+        if self.properties is not None:
+            el.append(copy.deepcopy(self.properties))
 
 
 _TAG = re.compile(r"<[^<>]+>")
@@ -700,7 +704,8 @@ def read_casexml(path: str | Path) -> CaseXml:
     case = CaseXml(
         constants=constants, blocks=blocks, mkboundfirst=mkbf, mkfluidfirst=mkff,
         parameters=items, domain=domain, particle_box=box, domain_attrs=domain_attrs,
-        casedef=_keep(root.find("casedef")), special=_keep(ex.find("special")),
+        properties=_keep(ex.find("particles/properties")), casedef=_keep(root.find("casedef")),
+        special=_keep(ex.find("special")),
         uservars=_keep(ex.find("uservars")), motion=_keep(ex.find("motion")), vtkout=_keep(ex.find("vtkout")),
         app=root.get("app"), date=root.get("date"), comments=comments,
         execution_extra=[copy.deepcopy(c) for c in ex if not isinstance(c.tag, str) or c.tag not in known],

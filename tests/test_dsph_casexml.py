@@ -237,3 +237,15 @@ def test_minimal_case_xml_of_the_spec(tmp_path):
     assert again.to_string() == c.to_string() and again.constants == c.constants
     assert again.floatings[0].floating.linearvelini == (0.5, 0.0, 0.0)
     assert '<inertia x="0.01" y="0.02" z="0.03" units_comment="kg*m^2" />' in c.to_string()
+
+
+def test_properties_block_kept(tmp_path):
+    props = ('<properties><property name="steel"><Young_Modulus value="2e11" /></property>'
+             '<links><link mkbound="0" property="steel" /></links></properties>')
+    p, _ = _broken(tmp_path, '<fluid mkfluid="0" mk="1" begin="772" count="2970" />',
+                   f'<fluid mkfluid="0" mk="1" begin="772" count="2970" />{props}')
+    c = read_casexml(p)
+    assert c.properties.find("property").get("name") == "steel"
+    out = tmp_path / "again.xml"
+    c.write(out)
+    assert read_casexml(out).properties.find("links/link").get("property") == "steel"
