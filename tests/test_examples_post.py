@@ -26,7 +26,12 @@ PY = sys.executable
 
 
 def write_case_xml(run: Path, uservars: dict[str, float], data2d: bool = True) -> None:
-    """A Case.xml with the <constants>, <particles> and <uservars> parts GenCase writes."""
+    """A Case.xml with the <constants>, <particles> and <uservars> parts GenCase writes.
+
+    Constants as GenCase derives them (gencase-xml.md 2.1) for dp 0.01, coefh 1.2, cs0 100 m/s.
+    """
+    h = 1.2 * (2 if data2d else 3) ** 0.5 * 0.01
+    b = 100.0 ** 2 * 1000 / 7
     vars_xml = "\n".join(f'            <varnum name="{k}" value="{v:g}" />' for k, v in uservars.items())
     run.mkdir(parents=True, exist_ok=True)
     (run / "Case.xml").write_text(f"""<?xml version="1.0" encoding="UTF-8" ?>
@@ -37,7 +42,10 @@ def write_case_xml(run: Path, uservars: dict[str, float], data2d: bool = True) -
             <data2d value="{'true' if data2d else 'false'}" />
             <gravity x="0" y="0" z="-9.81" units_comment="m/s^2" />
             <rhop0 value="1000" units_comment="kg/m^3" />
+            <gamma value="7" />
             <dp value="0.01" units_comment="metres (m)" />
+            <h value="{h:.11g}" units_comment="metres (m)" />
+            <b value="{b:.11g}" units_comment="Pascal (Pa)" />
         </constants>
         <uservars>
 {vars_xml}
@@ -58,7 +66,7 @@ def is_png(path: Path) -> bool:
     return path.is_file() and path.read_bytes()[:8] == PNG_MAGIC and path.stat().st_size > 10_000
 
 
-CYL = {"vEntry": 5.0, "cylR": 0.1, "gap0": 0.1, "tankL": 2.0, "depth": 0.5, "coefH": 1.2, "coefSound": 20}
+CYL = {"vEntry": 5.0, "cylR": 0.1, "gap0": 0.1, "tankL": 2.0, "depth": 0.5}
 
 
 def cylinder_run(tmp: Path, scale: float = 1.0, name: str = "run", **over) -> Path:
@@ -88,6 +96,15 @@ def test_case_xml_reader_on_gencase_fixture():
     assert p["h"] == pytest.approx(0.014142135624) and p["b"] == pytest.approx(357142.85714)
     assert (p["np"], p["nb"], p["nbf"]) == (3934, 964, 615)
     assert (p["cylR"], p["cylZ"], p["vEntry"], p["gravity_z"]) == (0.1, 0.45, 5.0, -9.81)
+
+
+def test_run_params_recover_coefh_and_coefsound_of_the_fixture(tmp_path):
+    # the fixture case was made with coefh 1.0, speedsystem 5 and coefsound 10 (its Def file)
+    fixture = FIXTURES / "gencase" / "cylinder_entry_2d" / "Case.xml"
+    (tmp_path / "Case.xml").write_bytes(fixture.read_bytes())
+    p = analysis.run_params(tmp_path)
+    assert p["dim"] == 2 and p["coefH"] == pytest.approx(1.0, rel=1e-9)
+    assert p["cs0"] == pytest.approx(50.0, rel=1e-9) and p["coefSound"] == pytest.approx(10.0, rel=1e-9)
 
 
 def test_readers_on_real_tool_csvs():

@@ -8,12 +8,13 @@
                  gap0 = 0.1 m above the free surface at t = 0
     motion     : imposed velocity (0, 0, -vEntry) from t = 0 (2, 4, 5, 6, 8, 10 m/s) until the
                  bottom is pen = 0.3 m below the surface: TimeMax = (gap0+pen)/vEntry = 0.4 m / vEntry
-    numerics   : cs0 = coefSound*vEntry (speedsystem fixed at the entry speed), h = coefH*sqrt(2)*dp,
+    numerics   : cs0 = coefsound*vEntry (speedsystem fixed at the entry speed), h = coefh*sqrt(2)*dp,
                  artificial viscosity 0.01, Fourtakas DDT 0.1, Symplectic, Wendland, DBC
     output     : ~20 PARTs; in-run force gauge "Cylinder" on the cylinder at every step
                  (GaugesForce_Cylinder.csv)
-  The parameters that vary in the study are <predefinition> variables: run.sh changes them with
-  gencase -evars:vEntry=..:tankL=..:depth=..:coefH=..:coefSound=.. and the resolution with -dp:.
+  The parameters that vary in the study are <predefinition> variables and three constants
+  (speedsystem = vEntry, coefsound, coefh; constants are read before any variable exists, so they are
+  plain numbers): run.sh sets both with common/setvars.py, the resolution with gencase -dp:.
 -->
 <case>
     <casedef>
@@ -25,11 +26,11 @@
             <hswl value="0" auto="true" units_comment="m" />
             <gamma value="7" />
             <!-- the body moves faster than the dam-break estimate sqrt(g*depth), so the reference
-                 speed is the entry speed: cs0 = coefSound*vEntry -->
-            <speedsystem value="#vEntry" auto="false" units_comment="m/s" />
-            <coefsound value="#coefSound" />
+                 speed is the entry speed: cs0 = coefsound*vEntry -->
+            <speedsystem value="5" auto="false" comment="= vEntry (set by run.sh)" units_comment="m/s" />
+            <coefsound value="20" />
             <speedsound value="0" auto="true" units_comment="m/s" />
-            <coefh value="#coefH" comment="h = coefh*sqrt(2)*dp in 2-D" />
+            <coefh value="1.2" comment="h = coefh*sqrt(2)*dp in 2-D" />
             <cflnumber value="0.2" />
             <h value="0" auto="true" units_comment="m" />
             <b value="0" auto="true" units_comment="Pa" />
@@ -39,10 +40,9 @@
         <mkconfig boundcount="240" fluidcount="9" />
         <geometry>
             <predefinition>
-                <!-- study inputs (all lengths in metres); any of them can be set with gencase -evars: -->
+                <!-- study inputs (all lengths in metres); run.sh sets them through common/setvars.py -->
                 <newvarcte tankL="4.0" depth="1.0" tankH="depth+0.5" _rem="tank and water" />
                 <newvarcte cylR="0.1" gap0="0.1" pen="0.3" vEntry="5.0" _rem="cylinder and its motion" />
-                <newvarcte coefH="1.2" coefSound="20" _rem="numerics" />
                 <newvarcte cylX="tankL/2" cylZ="depth+gap0+cylR" tEnd="(gap0+pen)/vEntry" tOut="tEnd/20" _rem="derived" />
             </predefinition>
             <!-- pointmin.y == pointmax.y  => 2-D case in the plane y = 0 -->
@@ -53,8 +53,8 @@
             </definition>
             <commands>
                 <mainlist>
-                    <exportvar vars="tankL,depth,tankH,cylR,cylX,cylZ,gap0,pen,vEntry,coefH,coefSound,tEnd" />
-                    <abort if="cylZ+cylR>=tankH" text="The cylinder does not fit below the top of the walls." />
+                    <exportvar vars="tankL,depth,tankH,cylR,cylX,cylZ,gap0,pen,vEntry,tEnd" />
+                    <abort if="cylZ+cylR>=PosMax_z" text="The cylinder does not fit in the domain." />
                     <setshapemode>actual | bound</setshapemode>
                     <setdrawmode mode="full" />
                     <!-- water: a solid box; the walls drawn afterwards overwrite the nodes they share -->

@@ -9,7 +9,8 @@
     time       : TimeMax 0.5 s, TimeOut 0.005 s (FloatingInfo gives the centre at every PART)
   GenCase computes the body mass, centre and inertia from the body particles (the mass follows the
   rasterised area, not pi*R^2).
-  Varying inputs are <predefinition> variables, set by run.sh with gencase -evars: and -dp:.
+  Varying inputs are <predefinition> variables and the constants coefsound, coefh (and speedsystem
+  = vEntry where it is fixed), set by run.sh with common/setvars.py; the resolution by gencase -dp:.
 -->
 <case>
     <casedef>
@@ -21,9 +22,9 @@
             <hswl value="0" auto="true" units_comment="m" />
             <gamma value="7" />
             <speedsystem value="0" auto="true" units_comment="m/s" />
-            <coefsound value="#coefSound" />
+            <coefsound value="20" />
             <speedsound value="0" auto="true" units_comment="m/s" />
-            <coefh value="#coefH" />
+            <coefh value="1.2" />
             <cflnumber value="0.2" />
             <h value="0" auto="true" units_comment="m" />
             <b value="0" auto="true" units_comment="Pa" />
@@ -35,7 +36,6 @@
             <predefinition>
                 <newvarcte tankL="4.0" depth="1.0" drop="0.5" tankH="depth+drop+0.2" _rem="tank, water, release height" />
                 <newvarcte cylR="0.055" rhoBody="500" tMax="0.5" _rem="body" />
-                <newvarcte coefH="1.2" coefSound="20" _rem="numerics" />
                 <newvarcte cylX="tankL/2" cylZ="depth+drop" _rem="derived" />
             </predefinition>
             <definition dp="0.002" units_comment="m">
@@ -45,8 +45,8 @@
             </definition>
             <commands>
                 <mainlist>
-                    <exportvar vars="tankL,depth,tankH,drop,cylR,cylX,cylZ,rhoBody,coefH,coefSound,tMax" />
-                    <abort if="cylZ+cylR>=tankH" text="The cylinder does not fit below the top of the walls." />
+                    <exportvar vars="tankL,depth,tankH,drop,cylR,cylX,cylZ,rhoBody,tMax" />
+                    <abort if="cylZ+cylR>=PosMax_z" text="The cylinder does not fit in the domain." />
                     <setshapemode>actual | bound</setshapemode>
                     <setdrawmode mode="full" />
                     <!-- water -->

@@ -20,8 +20,11 @@ preset COEFH 1.2 1.2
 preset COEFSOUND 20 20
 start_run "rho${RHOB}_dp${DP}_L${TANKL}x${DEPTH}_h${COEFH}_c${COEFSOUND}"
 
-step gencase "$GENCASE" "$case_dir/CylinderFall2D_Def" "$OUT/Case" -save:all -dp:"$DP" \
-    -evars:"rhoBody=$RHOB:tankL=$TANKL:depth=$DEPTH:tMax=$TMAX:coefH=$COEFH:coefSound=$COEFSOUND"
+step setvars "$PYTHON" "$common_dir/setvars.py" \
+    "$case_dir/CylinderFall2D_Def.xml" "$OUT/CylinderFall2D_Def.xml" \
+    rhoBody=$RHOB tankL=$TANKL depth=$DEPTH tMax=$TMAX \
+    constantsdef.coefh=$COEFH constantsdef.coefsound=$COEFSOUND
+step gencase "$GENCASE" "$OUT/CylinderFall2D_Def" "$OUT/Case" -save:all -dp:"$DP"
 step dualsphysics "$DUALSPHYSICS" "$OUT/Case" "$OUT" -svres $(solver_options)
 step partvtk-fluid "$PARTVTK" -dirdata "$OUT/data" -savevtk "$OUT/particles/PartFluid" -onlytype:-all,+fluid
 step partvtk-body "$PARTVTK" -dirdata "$OUT/data" -savevtk "$OUT/particles/PartCylinder" -onlytype:-all,+floating

@@ -8,12 +8,13 @@
                  2*wedgeH/tan(deadrise); apex at (tankL/2, depth+gap0), gap0 = 0.1 m above the surface
     motion     : imposed velocity (0, 0, -vEntry), vEntry = 5 m/s, until the apex is wedgeH below the
                  surface: TimeMax = (gap0+wedgeH)/vEntry
-    numerics   : as CylinderEntry2D: cs0 = coefSound*vEntry, h = coefH*sqrt(2)*dp, artificial
+    numerics   : as CylinderEntry2D: cs0 = coefsound*vEntry, h = coefh*sqrt(2)*dp, artificial
                  viscosity 0.01, Fourtakas DDT 0.1, Symplectic, Wendland, DBC
     output     : ~20 PARTs; in-run force gauge "Wedge" at every step (GaugesForce_Wedge.csv)
   The triangle is a prism whose caps lie at y=-0.1 and y=+0.1; the first cap is ordered apex ->
   left -> right (clockwise in the x-z view), otherwise GenCase draws only the outline.
-  Varying inputs are <predefinition> variables, set by run.sh with gencase -evars: and -dp:.
+  Varying inputs are <predefinition> variables and the constants coefsound, coefh (and speedsystem
+  = vEntry where it is fixed), set by run.sh with common/setvars.py; the resolution by gencase -dp:.
 -->
 <case>
     <casedef>
@@ -24,10 +25,10 @@
             <rhopgradient value="2" />
             <hswl value="0" auto="true" units_comment="m" />
             <gamma value="7" />
-            <speedsystem value="#vEntry" auto="false" units_comment="m/s" />
-            <coefsound value="#coefSound" />
+            <speedsystem value="5" auto="false" comment="= vEntry (set by run.sh)" units_comment="m/s" />
+            <coefsound value="20" />
             <speedsound value="0" auto="true" units_comment="m/s" />
-            <coefh value="#coefH" />
+            <coefh value="1.2" />
             <cflnumber value="0.2" />
             <h value="0" auto="true" units_comment="m" />
             <b value="0" auto="true" units_comment="Pa" />
@@ -39,7 +40,6 @@
             <predefinition>
                 <newvarcte tankL="8.0" depth="2.0" tankH="depth+0.5" _rem="tank and water" />
                 <newvarcte deadrise="30" wedgeH="0.1" gap0="0.1" vEntry="5.0" _rem="wedge and its motion" />
-                <newvarcte coefH="1.2" coefSound="20" _rem="numerics" />
                 <newvarcte halfB="wedgeH/tandg(deadrise)" apexX="tankL/2" apexZ="depth+gap0" _rem="derived" />
                 <newvarcte tEnd="(gap0+wedgeH)/vEntry" tOut="tEnd/20" _rem="derived" />
             </predefinition>
@@ -50,7 +50,7 @@
             </definition>
             <commands>
                 <mainlist>
-                    <exportvar vars="tankL,depth,tankH,deadrise,wedgeH,halfB,apexX,apexZ,gap0,vEntry,coefH,coefSound,tEnd" />
+                    <exportvar vars="tankL,depth,tankH,deadrise,wedgeH,halfB,apexX,apexZ,gap0,vEntry,tEnd" />
                     <abort if="2*halfB>=tankL" text="The wedge is wider than the tank." />
                     <printf text="Wedge half breadth: [halfB] m, top at z=[apexZ+wedgeH] m" />
                     <setshapemode>actual | bound</setshapemode>

@@ -20,8 +20,11 @@ preset COEFH 1.2 1.2
 preset COEFSOUND 20 20
 start_run "b${BETA}_V${V}_dp${DP}_L${TANKL}x${DEPTH}_h${COEFH}_c${COEFSOUND}"
 
-step gencase "$GENCASE" "$case_dir/WedgeEntry2D_Def" "$OUT/Case" -save:all -dp:"$DP" \
-    -evars:"deadrise=$BETA:vEntry=$V:tankL=$TANKL:depth=$DEPTH:coefH=$COEFH:coefSound=$COEFSOUND"
+step setvars "$PYTHON" "$common_dir/setvars.py" \
+    "$case_dir/WedgeEntry2D_Def.xml" "$OUT/WedgeEntry2D_Def.xml" \
+    deadrise=$BETA vEntry=$V tankL=$TANKL depth=$DEPTH \
+    constantsdef.coefh=$COEFH constantsdef.coefsound=$COEFSOUND constantsdef.speedsystem=$V
+step gencase "$GENCASE" "$OUT/WedgeEntry2D_Def" "$OUT/Case" -save:all -dp:"$DP"
 step dualsphysics "$DUALSPHYSICS" "$OUT/Case" "$OUT" -svres $(solver_options)
 step partvtk-fluid "$PARTVTK" -dirdata "$OUT/data" -savevtk "$OUT/particles/PartFluid" -onlytype:-all,+fluid
 step partvtk-wedge "$PARTVTK" -dirdata "$OUT/data" -savevtk "$OUT/particles/PartWedge" -onlymk:20

@@ -8,10 +8,11 @@
                  gap0+cylR = 0.2 m above the free surface (bottom 0.1 m above it)
     motion     : imposed velocity (0, 0, -vEntry), 5 m/s, until the bottom is pen = 0.3 m below the
                  surface: TimeMax = (gap0+pen)/vEntry
-    numerics   : cs0 = coefSound*vEntry, h = coefH*sqrt(3)*dp, artificial viscosity 0.01, Fourtakas
+    numerics   : cs0 = coefsound*vEntry, h = coefh*sqrt(3)*dp, artificial viscosity 0.01, Fourtakas
                  DDT 0.1, Symplectic, Wendland, DBC; study resolutions dp 0.015 and 0.020 m
     output     : ~20 PARTs; in-run force gauge "Cylinder" at every step (GaugesForce_Cylinder.csv, N)
-  Varying inputs are <predefinition> variables, set by run.sh with gencase -evars: and -dp:.
+  Varying inputs are <predefinition> variables and the constants coefsound, coefh (and speedsystem
+  = vEntry where it is fixed), set by run.sh with common/setvars.py; the resolution by gencase -dp:.
 -->
 <case>
     <casedef>
@@ -22,10 +23,10 @@
             <rhopgradient value="2" />
             <hswl value="0" auto="true" units_comment="m" />
             <gamma value="7" />
-            <speedsystem value="#vEntry" auto="false" units_comment="m/s" />
-            <coefsound value="#coefSound" />
+            <speedsystem value="5" auto="false" comment="= vEntry (set by run.sh)" units_comment="m/s" />
+            <coefsound value="20" />
             <speedsound value="0" auto="true" units_comment="m/s" />
-            <coefh value="#coefH" comment="h = coefh*sqrt(3)*dp in 3-D" />
+            <coefh value="1.2" comment="h = coefh*sqrt(3)*dp in 3-D" />
             <cflnumber value="0.2" />
             <h value="0" auto="true" units_comment="m" />
             <b value="0" auto="true" units_comment="Pa" />
@@ -37,7 +38,6 @@
             <predefinition>
                 <newvarcte tankL="2.0" tankW="2.5" depth="0.5" tankH="depth+0.5" _rem="tank and water" />
                 <newvarcte cylR="0.1" cylLen="0.5" gap0="0.1" pen="0.3" vEntry="5.0" _rem="cylinder and its motion" />
-                <newvarcte coefH="1.2" coefSound="20" _rem="numerics" />
                 <newvarcte cylX="tankL/2" cylY="tankW/2" cylZ="depth+gap0+cylR" _rem="derived" />
                 <newvarcte tEnd="(gap0+pen)/vEntry" tOut="tEnd/20" _rem="derived" />
             </predefinition>
@@ -48,7 +48,7 @@
             </definition>
             <commands>
                 <mainlist>
-                    <exportvar vars="tankL,tankW,depth,tankH,cylR,cylLen,cylX,cylY,cylZ,gap0,pen,vEntry,coefH,coefSound,tEnd" />
+                    <exportvar vars="tankL,tankW,depth,tankH,cylR,cylLen,cylX,cylY,cylZ,gap0,pen,vEntry,tEnd" />
                     <abort if="cylLen>=tankW" text="The cylinder is longer than the tank is wide." />
                     <setshapemode>actual | bound</setshapemode>
                     <setdrawmode mode="full" />

@@ -8,7 +8,8 @@
     time       : TimeMax 1.0 s (the front reaches the right wall at about 0.8 s), TimeOut 0.01 s
     gauges     : two SWL gauges of the official case; Swl_z003 runs along z = 0.03 m, so its
                  position is the surge front (dam tip) compared with Koshizuka & Oka (1996)
-  Varying inputs are <predefinition> variables, set by run.sh with gencase -evars: and -dp:.
+  Varying inputs are <predefinition> variables and the constants coefsound, coefh (and speedsystem
+  = vEntry where it is fixed), set by run.sh with common/setvars.py; the resolution by gencase -dp:.
 -->
 <case>
     <casedef>
@@ -32,7 +33,7 @@
             <definition dp="0.01" units_comment="metres (m)">
                 <pointref x="0" y="0" z="0" />
                 <pointmin x="-1" y="0" z="-1" />
-                <pointmax x="#tankL+0.5" y="0" z="#tankH+0.5" />
+                <pointmax x="#max(tankL,colL)+0.5" y="0" z="#max(tankH,colH)+0.5" />
             </definition>
             <commands>
                 <mainlist>

@@ -15,7 +15,10 @@ preset DP 0.02 0.01
 preset TMAX 1.0 1.0
 start_run "dp${DP}_t${TMAX}"
 
-step gencase "$GENCASE" "$case_dir/DambreakVal2D_Def" "$OUT/Case" -save:all -dp:"$DP" -evars:"tMax=$TMAX"
+step setvars "$PYTHON" "$common_dir/setvars.py" \
+    "$case_dir/DambreakVal2D_Def.xml" "$OUT/DambreakVal2D_Def.xml" \
+    tMax=$TMAX
+step gencase "$GENCASE" "$OUT/DambreakVal2D_Def" "$OUT/Case" -save:all -dp:"$DP"
 step dualsphysics "$DUALSPHYSICS" "$OUT/Case" "$OUT" -svres $(solver_options)
 step partvtk-fluid "$PARTVTK" -dirdata "$OUT/data" -savevtk "$OUT/particles/PartFluid" -onlytype:-all,+fluid
 step measuretool "$MEASURETOOL" -dirdata "$OUT/data" -points "$case_dir/elev.txt" -onlytype:-all,+fluid \

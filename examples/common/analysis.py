@@ -25,11 +25,17 @@ WEDGE_WINDOW = (0.1, 0.5)
 
 
 def run_params(run: str | Path) -> dict[str, float]:
-    """Case variables and constants of a run folder (its ``Case.xml``), plus ``dim`` and ``run``."""
+    """Case variables and constants of a run folder (its ``Case.xml``), plus ``dim``, ``run``, and the
+    ``coefH``, ``cs0`` (and, for forced entries, ``coefSound`` = cs0/vEntry) they imply."""
     run = Path(run)
     p = casedata.read_case_xml(run / "Case.xml")
     p["dim"] = 2 if p.get("data2d") else 3
     p["run"] = str(run)
+    # what GenCase used (gencase-xml.md 2.1): h = coefh sqrt(dim) dp, B = cs0^2 rhop0 / gamma
+    p["coefH"] = p["h"] / (math.sqrt(p["dim"]) * p["dp"])
+    p["cs0"] = math.sqrt(p["b"] * p["gamma"] / p["rhop0"])
+    if "vEntry" in p:  # speedsystem = vEntry in the forced entries
+        p["coefSound"] = p["cs0"] / p["vEntry"]
     return p
 
 
@@ -43,7 +49,7 @@ def label(p: dict, keys: tuple[str, ...]) -> str:
             parts.append(f"{p['tankL']:g} x {p['depth']:g} m")
             continue
         name, unit = names.get(k, (k, ""))
-        parts.append(f"{name}={p[k]:g}{(' ' + unit) if unit else ''}")
+        parts.append(f"{name}={p[k]:.3g}{(' ' + unit) if unit else ''}")
     return ", ".join(parts)
 
 

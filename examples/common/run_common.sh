@@ -23,6 +23,7 @@ run_args=("$@")
 
 case_dir="$(cd "$(dirname "${BASH_SOURCE[1]}")" && pwd)"
 case_name="$(basename "$case_dir")"
+common_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 
 case "$RES" in
     quick|thesis) ;;

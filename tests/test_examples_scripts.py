@@ -1,0 +1,141 @@
+"""The study's run.sh scripts and examples/Makefile, driven with stand-in tools (no solver needed).
+
+A stand-in tool records its name and arguments and succeeds (or fails on request), so the tests see
+the pipeline order, the options each tool gets, the stop at the first failing step with its
+message, the RES presets, the output folder naming and the Makefile's incremental stamps.
+"""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import EXAMPLES
+
+CASES = sorted(p.parent for p in EXAMPLES.glob("*/run.sh"))
+TOOLS = ("GENCASE", "DUALSPHYSICS", "PARTVTK", "MEASURETOOL", "COMPUTEFORCES", "FLOATINGINFO")
+
+
+def fake_tools(tmp: Path, fail: str = "") -> dict[str, str]:
+    """Environment with every tool replaced by a script that logs ``NAME args`` to tmp/calls.log."""
+    env = dict(os.environ, PYTHON=sys.executable)
+    for name in TOOLS + ("PYTHON",):
+        script = tmp / f"fake_{name.lower()}"
+        code = "exit 3" if name == fail else "exit 0"
+        script.write_text(f'#!/usr/bin/env bash\necho "{name} $*" >> "{tmp}/calls.log"\n'
+                          f'echo "{name.lower()}: pretend output"\n{code}\n')
+        script.chmod(0o755)
+        env[name] = str(script)
+    return env
+
+
+def run_sh(case: Path, env: dict, *args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(["bash", str(case / "run.sh"), *args], env=env, capture_output=True, text=True,
+                          timeout=60)
+
+
+def calls(tmp: Path) -> list[str]:
+    log = tmp / "calls.log"
+    return log.read_text().splitlines() if log.exists() else []
+
+
+@pytest.mark.parametrize("case", CASES, ids=lambda p: p.name)
+def test_pipeline_order_and_options(case, tmp_path):
+    env = fake_tools(tmp_path)
+    env["OUT"] = str(tmp_path / "out")
+    r = run_sh(case, env)
+    assert r.returncode == 0, r.stderr
+    names = [c.split()[0] for c in calls(tmp_path)]
+    # setvars and post run under $PYTHON: first the Def templating, gencase, the solver, ..., post.py
+    assert names[:3] == ["PYTHON", "GENCASE", "DUALSPHYSICS"] and names[-1] == "PYTHON"
+    gencase = calls(tmp_path)[1].split()
+    out = tmp_path / "out"
+    def_name = next(case.glob("*_Def.xml")).name.removesuffix(".xml")
+    assert gencase[1] == str(out / def_name) and gencase[2] == str(out / "Case")  # the templated copy
+    assert gencase[3] == "-save:all" and gencase[4].startswith("-dp:")
+    assert calls(tmp_path)[2].split()[1:3] == [str(out / "Case"), str(out)]
+    post = calls(tmp_path)[-1].split()
+    assert post[1] == str(case / "post.py") and post[2:] == ["run", str(out)]
+    assert all(c.split()[0] != "PARTVTK" or f"-dirdata {out}/data" in c for c in calls(tmp_path))
+    # every step's console output is kept in logs/
+    assert (out / "logs" / "gencase.log").read_text().startswith("gencase: pretend output")
+
+
+def test_stops_at_the_first_failing_step(tmp_path):
+    case = EXAMPLES / "01_cylinder_entry_2d"
+    env = fake_tools(tmp_path, fail="DUALSPHYSICS")
+    env["OUT"] = str(tmp_path / "out")
+    r = run_sh(case, env)
+    assert r.returncode == 3
+    assert "step 'dualsphysics' failed (exit 3)" in r.stderr
+    assert [c.split()[0] for c in calls(tmp_path)] == ["PYTHON", "GENCASE", "DUALSPHYSICS"]
+
+
+def test_missing_program_is_named(tmp_path):
+    env = fake_tools(tmp_path)
+    env["GENCASE"] = "no-such-gencase-program"
+    env["OUT"] = str(tmp_path / "out")
+    r = run_sh(EXAMPLES / "01_cylinder_entry_2d", env)
+    assert r.returncode == 127 and "'no-such-gencase-program' not found" in r.stderr and "GENCASE" in r.stderr
+
+
+def test_resolution_presets_and_overrides(tmp_path):
+    case = EXAMPLES / "01_cylinder_entry_2d"
+    env = fake_tools(tmp_path)
+    env.pop("OUT", None)
+    quick = run_sh(case, env, "--outdir").stdout.strip()
+    thesis = run_sh(case, dict(env, RES="thesis"), "--outdir").stdout.strip()
+    custom = run_sh(case, dict(env, V="8", DP="0.005", COEFSOUND="30"), "--outdir").stdout.strip()
+    assert quick == str(case / "out" / "V5_dp0.01_L2.0x0.5_h1.2_c20")
+    assert thesis == str(case / "out" / "V5_dp0.0025_L4.0x1.0_h1.2_c20")
+    assert custom == str(case / "out" / "V8_dp0.005_L2.0x0.5_h1.2_c30")
+    bad = run_sh(case, dict(env, RES="fast"), "--outdir")
+    assert bad.returncode == 2 and "RES=fast: expected quick or thesis" in bad.stderr
+    assert not calls(tmp_path)  # --outdir runs nothing
+
+
+def test_study_values_reach_the_tools(tmp_path):
+    env = fake_tools(tmp_path)
+    env["OUT"] = str(tmp_path / "out")
+    r = run_sh(EXAMPLES / "03_wedge_entry_2d", dict(env, BETA="45", RES="thesis"))
+    assert r.returncode == 0, r.stderr
+    setvars, gencase = calls(tmp_path)[0].split(), calls(tmp_path)[1].split()
+    assert setvars[1].endswith("common/setvars.py")
+    assert {"deadrise=45", "vEntry=5", "tankL=8.0", "depth=2.0", "constantsdef.coefh=1.2",
+            "constantsdef.coefsound=20", "constantsdef.speedsystem=5"} <= set(setvars[4:])
+    assert "-dp:0.0035" in gencase
+
+
+def make(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run(["make", "-C", str(EXAMPLES), *args], capture_output=True, text=True, timeout=60,
+                          env=env)
+
+
+def test_makefile_runs_are_unique_and_shared():
+    stamps = make("-s", "list").stdout.split()
+    assert len(stamps) == len(set(stamps)) == 23
+    rel = [Path(s).relative_to(EXAMPLES) for s in stamps]
+    froude = [s for s in rel if s.parts[0] == "01_cylinder_entry_2d"
+              and s.parts[2].endswith("dp0.01_L2.0x0.5_h1.2_c20")]
+    assert sorted(s.parts[2].split("_")[0] for s in froude) == sorted(f"V{v}" for v in (2, 4, 5, 6, 8, 10))
+    thesis = make("-s", "list", "RES=thesis").stdout.split()
+    assert any("V5_dp0.002_L4.0x1.0" in s for s in thesis)
+    assert any("b10_V5_dp0.0035_L8.0x2.0" in s for s in thesis)
+
+
+def test_make_main_is_the_quick_5ms_cylinder_and_incremental(tmp_path):
+    dry = make("-n", "main", "RES=thesis").stdout
+    assert "RES=quick V=5" in dry and "01_cylinder_entry_2d/out/V5_dp0.01_L2.0x0.5_h1.2_c20" in dry
+    stamp = EXAMPLES / "01_cylinder_entry_2d" / "out" / "V5_dp0.01_L2.0x0.5_h1.2_c20" / "done.stamp"
+    if stamp.exists():
+        pytest.skip("a real main run exists; not touching it")
+    stamp.parent.mkdir(parents=True)
+    try:
+        stamp.touch()
+        assert "run.sh" not in make("-n", "main").stdout  # a finished run is not rerun
+    finally:
+        stamp.unlink()
+        stamp.parent.rmdir()
