@@ -89,6 +89,7 @@ class Program:
         self.matrix_stack: list[np.ndarray] = []
         self.mk_stack: list[tuple[str, int]] = []
         self.recorded: list[ShapeRecord] = []
+        self.objids: dict[etree._Element, int] = {}  # one ObjId per drawing command (all its layers)
         self.shapefiles: list[ShapeFile] = []
         self.printed: list[str] = []
         self.noperations = 0
@@ -346,7 +347,8 @@ class Program:
             self.labels[idx[:, 0], idx[:, 1], idx[:, 2]] = value
         if polygons is not None and st.kind in st.shapemode and ({"actual", "dp"} & st.shapemode):
             mk = st.mk + (self.fluidcount + 1 if st.kind == "bound" else 1)
-            self.recorded.append(ShapeRecord(polygons, mk, st.mk, len(self.recorded)))
+            objid = self.objids.setdefault(el, len(self.objids))
+            self.recorded.append(ShapeRecord(polygons, mk, st.mk, objid))
         if st.kind == "bound" and st.mknext_bound or st.kind == "fluid" and st.mknext_fluid:
             st.mk += 1
 
@@ -554,6 +556,7 @@ class Program:
     def c_resetdraw(self, el):
         self.labels[:] = 0
         self.recorded = []
+        self.objids = {}
 
     # ------------------------------------------------------------------ shape files
     def c_shapeout(self, el):

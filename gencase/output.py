@@ -236,10 +236,15 @@ def write_particles_vtk(case: Case, path: Path, select: np.ndarray) -> None:
     _write_polydata(poly, path)
 
 
-def _polygons_polydata(polys: list[np.ndarray],
-                       cell_arrays: dict[str, tuple[np.ndarray, int]]) -> vtk.vtkPolyData:
+def _polygons_polydata(polys: list[np.ndarray], cell_arrays: dict[str, tuple[np.ndarray, int]],
+                       shared: bool = False) -> vtk.vtkPolyData:
+    """Polygons with cell data; ``shared`` merges equal vertices (as GenCase's shape files)."""
     poly = vtk.vtkPolyData()
     pts = np.concatenate(polys) if polys else np.empty((0, 3))
+    conn = np.arange(len(pts), dtype=np.int64)
+    if shared and len(pts):
+        pts, conn = np.unique(pts.astype(np.float32), axis=0, return_inverse=True)
+        conn = conn.ravel().astype(np.int64)
     vp = vtk.vtkPoints()
     vp.SetData(_array(pts.astype(np.float32), "Points", vtk.VTK_FLOAT))
     poly.SetPoints(vp)
@@ -247,7 +252,7 @@ def _polygons_polydata(polys: list[np.ndarray],
     offs = np.concatenate([[0], np.cumsum(sizes)])
     cells = vtk.vtkCellArray()
     cells.SetData(numpy_to_vtk(offs, deep=True, array_type=vtk.VTK_ID_TYPE),
-                  numpy_to_vtk(np.arange(len(pts), dtype=np.int64), deep=True, array_type=vtk.VTK_ID_TYPE))
+                  numpy_to_vtk(conn, deep=True, array_type=vtk.VTK_ID_TYPE))
     poly.SetPolys(cells)
     for name, (vals, t) in cell_arrays.items():
         poly.GetCellData().AddArray(_array(vals, name, t))
@@ -295,7 +300,8 @@ def write_shape_vtk(case: Case, records, path: Path, snap: bool) -> None:
             mks.append(r.mk)
             objs.append(r.objid)
     _write_polydata(_polygons_polydata(polys, {"Mk": (np.array(mks, np.int32), vtk.VTK_INT),
-                                               "ObjId": (np.array(objs, np.int32), vtk.VTK_INT)}), path)
+                                               "ObjId": (np.array(objs, np.int32), vtk.VTK_INT)},
+                                       shared=True), path)
 
 
 # ---------------------------------------------------------------------------------------------- Case.out

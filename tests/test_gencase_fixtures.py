@@ -120,3 +120,30 @@ def test_deterministic(generated, tmp_path):
     assert names == sorted(p.name for p in tmp_path.iterdir())
     for name in names:
         assert (tmp_path / name).read_bytes() == (generated[case] / name).read_bytes(), name
+
+
+@pytest.mark.parametrize("case", [c for c in CASES if c != "dambreak_2d"])
+def test_shapeout_file_matches_fixture(case, generated):
+    """``<shapeout file="">``: same polygons (cells per mk and object) and vertex set as GenCase."""
+    vtk = pytest.importorskip("vtk")
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    def load(path):
+        r = vtk.vtkPolyDataReader()
+        r.SetFileName(str(path))
+        r.ReadAllScalarsOn()
+        r.ReadAllFieldsOn()
+        r.Update()
+        p = r.GetOutput()
+        cd = p.GetCellData()
+        pts = vtk_to_numpy(p.GetPoints().GetData())
+        return pts, vtk_to_numpy(cd.GetArray("Mk")), vtk_to_numpy(cd.GetArray("ObjId"))
+
+    pr, mr, orf = load(FIXTURES / "gencase" / case / "Case__Actual.vtk")
+    pg, mg, og = load(generated[case] / "Case__Actual.vtk")
+    assert np.unique(mg, return_counts=True)[1].tolist() == np.unique(mr, return_counts=True)[1].tolist()
+    assert np.unique(og, return_counts=True)[1].tolist() == np.unique(orf, return_counts=True)[1].tolist()
+    assert pg.shape == pr.shape
+    # the same vertex set (float32 in both files): every vertex has a partner within 1e-6 m
+    dist = np.linalg.norm(pg[:, None, :] - pr[None, :, :], axis=2)
+    assert dist.min(axis=1).max() < 1e-6 and dist.min(axis=0).max() < 1e-6
