@@ -16,6 +16,7 @@ Sources: bi4-and-tools.md §3 (Case.xml), gencase-xml.md §6.2, §8 and §9 (out
 from __future__ import annotations
 
 import copy
+import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -65,10 +66,9 @@ class _Reader:
         element = path or (el.tag if el is not None else None)
         return DsphError(what, file=self.file, line=line, element=element)
 
-    def child(self, parent: etree._Element, tag: str, path: str,
-              required: bool = True) -> etree._Element | None:
+    def child(self, parent: etree._Element, tag: str, path: str) -> etree._Element:
         el = parent.find(tag)
-        if el is None and required:
+        if el is None:
             raise self.fail(parent, f"missing <{tag}>", path)
         return el
 
@@ -85,9 +85,12 @@ class _Reader:
                 return default
             raise self.fail(el, f"missing attribute {name} (a number)", path)
         try:
-            return float(v)
+            x = float(v)
         except ValueError:
             raise self.fail(el, f"attribute {name}={v!r} is not a number", path) from None
+        if not math.isfinite(x):
+            raise self.fail(el, f"attribute {name}={v!r} is not a finite number", path)
+        return x
 
     def int(self, el: etree._Element, name: str, path: str, default: int | None = None) -> int:
         v = el.get(name)
@@ -359,7 +362,7 @@ def _mk_ranges(mks: Sequence[int]) -> str:
 
 @dataclass
 class ParameterItem:
-    """One ``<parameter>`` line as written: key, value text, active flag, comments, other attributes."""
+    """One ``<parameter>``: key, value text, active flag, comments, and its line in the file read."""
 
     key: str
     value: str
