@@ -1,0 +1,328 @@
+"""``computeforces``: fluid force on selected boundary particles, ComputeForces' command line (spec §4.5).
+
+Examples::
+
+    computeforces -dirdata Case_out/data -onlymk:20 -savecsv out/ForceCylinder
+    computeforces -dirdata Case_out/data -onlymk:20 -cs:1000:5:0.1 -savecsv out/ForceCylinder
+    computeforces -gaugecsv Case_out/GaugesForce_x.csv -cs:1000:5:0.1 -contact:0.01 -savecsv out/Cs
+
+The CSV is written once, at the end (no partial file). ``-cs``/``-contact``/``-swl``/``-gaugecsv``
+are pydsph extras for slamming studies (:mod:`measuretool.slamming`).
+"""
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numba
+import numpy as np
+import pandas as pd
+
+from dsph.atomic import write_text
+from dsph.cells import build_cell_list
+from dsph.constants import TYPE_FLOATING, TYPE_FLUID
+from dsph.errors import DsphError, cli_entry
+from dsph.files import read_float_info, read_part
+from dsph.kernels import KernelConstants
+from measuretool.csvout import force_header, force_row
+from measuretool.forces import (KERNEL_WENDLAND, VISCO_ARTIFICIAL, VISCO_LAMINAR,
+                                ForceModel, boundary_acceleration, total_force)
+from measuretool.slamming import Scaling, contact_time
+from partvtk import vtkout
+from partvtk.args import Option, OptionReader
+from partvtk.dataset import DataSource
+from partvtk.selection import ParticleFilter
+from partvtk.variables import particle_mass, pressure
+
+PROG = "computeforces"
+
+USAGE = """usage: computeforces -dirdata <dir> | -filedata <file.bi4> [-first:n] [-last:n] [-files:list]
+         [-filexml <Case.xml>|AUTO] -onlymk:list | -onlyid:list | -onlypos:... [-onlytype:list]
+         [-viscoauto] [-viscoart:v[:vbf]] [-viscolam:v[:vbf]] [-gravity:x:y:z]
+         [-distinter_2h:f] [-distinter:d] [-cs:rho:v:r[:L]] [-contact:t0] [-swl:z]
+         -savecsv <file> [-saveascii <file>] [-savevtk <base>] [-csvsep:0|1] [-threads:n]
+       computeforces -gaugecsv <GaugesForce_x.csv> -cs:rho:v:r[:L] -contact:t0 -savecsv <file>
+"""
+_UNSUPPORTED = ("momentaxis", "momentaxisin", "momentaxisex", "momentin_xyz", "momentex_xyz",
+                "balance", "onlyposfile", "onlyidfile", "onlyzone")
+
+
+@dataclass
+class Config:
+    source: DataSource = field(default_factory=DataSource)
+    filter: ParticleFilter = field(default_factory=ParticleFilter)
+    selected: bool = False
+    visco: tuple[int, float, float] | None = None     # (type, value, boundfactor); None = auto
+    gravity: np.ndarray | None = None
+    distinter_2h: float | None = None
+    distinter: float | None = None
+    scaling: Scaling | None = None
+    contact: float | None = None
+    swl: float | None = None
+    gaugecsv: Path | None = None
+    savecsv: Path | None = None
+    saveascii: Path | None = None
+    savevtk: Path | None = None
+    sep: str = ";"
+    createdirs: bool = True
+
+
+def _visco(opt: Option, kind: int) -> tuple[int, float, float]:
+    v = float(opt.number(0))
+    vbf = float(opt.number(1)) if len(opt.values) > 1 else 1.0
+    if v < 0 or vbf < 0:
+        raise opt.fail("expected a viscosity >= 0 (and bound factor >= 0)")
+    return kind, v, vbf
+
+
+def parse_args(argv: list[str]) -> Config:
+    """The configuration of one run from ComputeForces options."""
+    cfg = Config()
+    reader = OptionReader(argv)
+    for opt in reader:
+        name = opt.name
+        if cfg.source.parse(opt, reader):
+            continue
+        if cfg.filter.parse(opt):
+            cfg.selected |= name in ("onlymk", "onlyid", "onlypos")
+        elif name == "viscoauto":
+            cfg.visco = None
+        elif name == "viscoart":
+            cfg.visco = _visco(opt, VISCO_ARTIFICIAL)
+        elif name == "viscolam":
+            cfg.visco = _visco(opt, VISCO_LAMINAR)
+        elif name == "gravity":
+            cfg.gravity = np.array(opt.numbers(3), dtype=np.float32)
+        elif name in ("distinter_2h", "distinter"):
+            value = float(opt.number())
+            if value <= 0:
+                raise opt.fail("expected a positive value")
+            setattr(cfg, name, value)
+        elif name == "cs":
+            cfg.scaling = Scaling.parse(opt)
+        elif name == "contact":
+            cfg.contact = float(opt.number())
+        elif name == "swl":
+            cfg.swl = float(opt.number())
+        elif name in ("gaugecsv", "savecsv", "saveascii", "savevtk"):
+            setattr(cfg, name, Path(reader.path(opt)))
+        elif name == "threads":
+            n = int(opt.number(0, int))
+            if n > 0:
+                numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
+        elif name == "csvsep":
+            cfg.sep = "," if opt.flag() else ";"
+        elif name == "createdirs":
+            cfg.createdirs = opt.flag()
+        elif name in _UNSUPPORTED:
+            raise opt.fail("this ComputeForces option is not implemented by pydsph")
+        else:
+            raise opt.fail("see computeforces -h")
+    if cfg.savecsv is None and cfg.saveascii is None and cfg.savevtk is None:
+        raise DsphError("no output: give -savecsv <file>, -saveascii <file> or -savevtk <base>")
+    if cfg.gaugecsv is None and not cfg.selected:
+        raise DsphError("no boundary selection: give -onlymk, -onlyid or -onlypos")
+    if cfg.gaugecsv is not None and cfg.scaling is None:
+        raise DsphError("-gaugecsv needs -cs:rho:v:r[:L]", element="-gaugecsv")
+    return cfg
+
+
+def _csv_path(p: Path) -> Path:
+    return p if p.suffix.lower() == ".csv" else p.with_name(p.name + ".csv")
+
+
+@dataclass
+class _Setup:
+    """Everything fixed over the parts."""
+
+    kernel: KernelConstants
+    model: ForceModel
+    gravity: np.ndarray
+    dim: int
+    floating_mass: float | None      # body mass when the selection is one floating body
+    massp: float                     # mass of a selected particle
+
+
+def _setup(cfg: Config, first, ptype: np.ndarray, sel: np.ndarray, mk) -> _Setup:
+    src = cfg.source
+    head = src.head()
+    xml = src.case_xml()
+    dim = 2 if first.head.data2d else 3
+    h = first.head.h
+    if cfg.distinter is not None:
+        h = cfg.distinter / 2.0
+    elif cfg.distinter_2h is not None:
+        h *= cfg.distinter_2h
+    kind = KERNEL_WENDLAND
+    if xml is not None:
+        kind = int(xml.parameter_values().get("Kernel", KERNEL_WENDLAND))
+    if cfg.visco is not None:
+        vtype, v, vbf = cfg.visco
+    elif head is not None:
+        vtype, v, vbf = head.visco_type, head.visco_value, head.visco_bound_factor
+    elif xml is not None:
+        p = xml.resolved_parameters()
+        vtype, v, vbf = p["ViscoTreatment"], p["Visco"], p["ViscoBoundFactor"]
+    else:
+        raise DsphError("viscosity unknown: no Part_Head.ibi4 and no -filexml; give -viscoart:v",
+                        file=src.folder)
+    if vtype not in (VISCO_ARTIFICIAL, VISCO_LAMINAR):
+        vtype = VISCO_LAMINAR  # laminar+SPS: the SPS stress is not in Part files, laminar part only
+    gravity = cfg.gravity if cfg.gravity is not None else (
+        np.array(head.gravity, dtype=np.float32) if head is not None
+        else np.array(xml.constants.gravity if xml is not None else (0, 0, -9.81), dtype=np.float32))
+    b, rhop0, gamma = (float(np.float32(x)) for x in (first.head.b, first.head.rhop0, first.head.gamma))
+    cs0 = float(np.sqrt(gamma * b / rhop0))
+    types = set(np.unique(ptype[sel]).tolist())
+    floating_mass = None
+    massp = float(np.float32(first.head.massbound))
+    if TYPE_FLOATING in types:
+        mks = np.unique(mk[sel]) if mk is not None else np.array([])
+        if types != {TYPE_FLOATING} or len(mks) != 1:
+            raise DsphError("the selection mixes floating particles with other boundaries or several "
+                            "floating bodies; select one floating mk", element="-onlymk")
+        floating_mass, massp = _floating_masses(cfg, int(mks[0]))
+    return _Setup(KernelConstants.compute(h, dim), ForceModel(kind, vtype, v * vbf, cs0), gravity, dim,
+                  floating_mass, massp)
+
+
+def _floating_masses(cfg: Config, mk: int) -> tuple[float, float]:
+    """(massbody, masspart) of floating mk from PartFloatInfo.ibi4, else from the case XML."""
+    fi = cfg.source.folder / "PartFloatInfo.ibi4"
+    if fi.is_file():
+        h = read_float_info(fi).head
+        k = np.nonzero(h.mkbound.astype(int) + int(h.mk_bound_first) == mk)[0]
+        if len(k):
+            return float(h.mass[k[0]]), float(h.massp[k[0]])
+    xml = cfg.source.case_xml()
+    if xml is not None:
+        for blk in xml.blocks:
+            if blk.mk == mk and blk.floating is not None:
+                return float(np.float32(blk.floating.massbody)), float(np.float32(blk.floating.masspart))
+    raise DsphError(f"mass of floating mk {mk} unknown: no PartFloatInfo.ibi4 and no -filexml",
+                    element="-onlymk")
+
+
+def run_parts(cfg: Config) -> None:
+    """Force per part from the Part files."""
+    src = cfg.source
+    parts = src.parts()
+    mk_types = src.mk_types()
+    if cfg.filter.mks is not None and not mk_types:
+        raise DsphError("Mk of the particles unknown: no Part_Head.ibi4 and no -filexml", element="-onlymk")
+    cfg.filter.check_mks(mk_types)
+    blocks = src.blocks()
+    rows, times, zlow, fz, swl = [], [], [], [], cfg.swl
+    setup = None
+    for cpart, path in parts:
+        part = read_part(path, blocks)
+        ptype = part.ptype
+        mk = part.mk if blocks is not None else None
+        sel = cfg.filter.mask(part.idp, ptype, mk, part.pos, part.vel) & (ptype != TYPE_FLUID)
+        if not sel.any():
+            raise DsphError("the filters select no boundary particle", file=path, element="-onlymk")
+        if setup is None:
+            setup = _setup(cfg, part, ptype, sel, mk)
+            if swl is None:
+                fl = ptype == TYPE_FLUID
+                swl = float(part.pos[fl, 2].max()) if fl.any() else None
+        fluid = ptype == TYPE_FLUID
+        h = part.head
+        press = pressure(part.rhop, h.b, h.rhop0, h.gamma)
+        cl = build_cell_list(part.pos[fluid], setup.dim, size=float(setup.kernel.kernel_size))
+        ace = boundary_acceleration(part.pos[sel], part.vel[sel], part.rhop[sel], press[sel], cl,
+                                    part.pos[fluid], part.vel[fluid], part.rhop[fluid], press[fluid],
+                                    h.massfluid, setup.kernel, setup.model)
+        mass = (np.full(int(sel.sum()), np.float32(setup.massp)) if setup.floating_mass is not None
+                else particle_mass(ptype[sel], h.massbound, h.massfluid))
+        force = total_force(ace, mass)
+        values = list(force) + [float(np.linalg.norm(force))]
+        if setup.floating_mass is not None:
+            weight = np.float64(np.float32(setup.floating_mass)) * setup.gravity.astype(np.float64)
+            total = force + weight
+            values += list(weight) + list(total) + [float(np.linalg.norm(total))]
+        rows.append((cpart, part.time, int(sel.sum()), values))
+        times.append(part.time)
+        zlow.append(float(part.pos[sel, 2].min()))
+        fz.append(force[2])
+        if cfg.savevtk is not None:
+            vtkout.write_legacy(cfg.savevtk.with_name(f"{cfg.savevtk.name}_{cpart:04d}.vtk"),
+                                vtkout.points_polydata(part.pos[sel].astype(np.float32),
+                                                       {"Idp": part.idp[sel], "Ace": ace}, scalars="Idp"))
+        print(f"LoadData> {path}\nForces> n:{int(sel.sum())} x {int(fluid.sum())}")
+    extra_names: list[str] = []
+    if cfg.scaling is not None:
+        if cfg.contact is not None:
+            t0 = cfg.contact
+        elif swl is None:
+            raise DsphError("no fluid to find the still-water level: give -contact:t0 or -swl:z",
+                            element="-cs")
+        else:
+            t0 = contact_time(np.array(times), np.array(zlow), swl, cfg.scaling.v)
+        cs = cfg.scaling.cs(np.array(fz), setup.dim)
+        pen = cfg.scaling.penetration(np.array(times), t0)
+        rows = [(c, t, n, v + [cs[i], pen[i]]) for i, (c, t, n, v) in enumerate(rows)]
+        extra_names = ["Cs [-]", "vt/r [-]"]
+        print(f"Slamming> contact time t0={t0:g} s (still-water level {swl if swl is not None else '-'})")
+    unit = "N/m" if setup.dim == 2 else "N"
+    head = cfg.sep.join([force_header(unit, setup.floating_mass is not None, cfg.sep)] + extra_names)
+    if cfg.createdirs:
+        for p in (cfg.savecsv, cfg.saveascii):
+            if p is not None:
+                p.parent.mkdir(parents=True, exist_ok=True)
+    if cfg.savecsv is not None:
+        text = head + "\n" + "".join(force_row(c, t, n, v, cfg.sep) + "\n" for c, t, n, v in rows)
+        write_text(_csv_path(cfg.savecsv), text)
+        print(f"SaveCSV> {_csv_path(cfg.savecsv)}")
+    if cfg.saveascii is not None:
+        ascii_rows = ["%10d %15.7E %10u" % (c, t, n) + "".join(" %20.12E" % x for x in v) + "\n"
+                      for c, t, n, v in rows]
+        write_text(cfg.saveascii, "".join(ascii_rows))
+
+
+def run_gauge(cfg: Config) -> None:
+    """``-gaugecsv``: Cs and vt/r added to a solver force-gauge CSV (spec gauges.md)."""
+    try:
+        df = pd.read_csv(cfg.gaugecsv, sep=";")
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as e:
+        raise DsphError(f"not a force-gauge CSV: {e}", file=cfg.gaugecsv) from None
+    need = ["time [s]", "forcez [N]"]
+    missing = [c for c in need if c not in df.columns]
+    if missing:
+        raise DsphError(f"expected the force-gauge columns {need}, missing {missing}", file=cfg.gaugecsv,
+                        line=1)
+    if cfg.contact is None:
+        raise DsphError("-gaugecsv needs the contact time -contact:t0", element="-contact")
+    dim = 3 if cfg.scaling.length is not None else 2
+    df["Cs [-]"] = cfg.scaling.cs(df["forcez [N]"].to_numpy(), dim)
+    df["vt/r [-]"] = cfg.scaling.penetration(df["time [s]"].to_numpy(), cfg.contact)
+    cols = list(df.columns)
+    lines = [cfg.sep.join(cols)]
+    for row in df.itertuples(index=False):
+        lines.append(cfg.sep.join(["%f" % row[0]] + ["%g" % v for v in row[1:]]))
+    out = _csv_path(cfg.savecsv) if cfg.savecsv is not None else None
+    if out is None:
+        raise DsphError("-gaugecsv writes a CSV: give -savecsv <file>")
+    if cfg.createdirs:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    write_text(out, "\n".join(lines) + "\n")
+    print(f"SaveCSV> {out}")
+
+
+@cli_entry(PROG)
+def main(argv: list[str]) -> int:
+    """Entry point of ``computeforces`` (console script and ``python -m measuretool.computeforces_cli``)."""
+    if not argv or argv[0] in ("-h", "-help", "--help"):
+        print(USAGE, end="")
+        return 0 if argv else 1
+    cfg = parse_args(argv)
+    if cfg.gaugecsv is not None:
+        run_gauge(cfg)
+    else:
+        run_parts(cfg)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
