@@ -1,0 +1,135 @@
+"""Every study Def file through gencase (and, once it exists, a few solver steps).
+
+With the study variables set to the small fixture cases' values (common/setvars.py), each Def file
+must give exactly the particle counts, constants and floating mass that the real GenCase 5.4 wrote
+for shared/fixtures/gencase/<case>; at the study's own settings (coarse -dp) it must run and export
+the variables post.py reads.
+"""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from lxml import etree
+
+from conftest import EXAMPLES, FIXTURES, REPO
+
+sys.path.insert(0, str(EXAMPLES))
+from common import casedata  # noqa: E402
+
+BIN = Path(sys.executable).parent
+# the console scripts import the packages from the checkout (an editable install made before a
+# package existed does not map it)
+ENV = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")]))
+needs_gencase = pytest.mark.skipif(not (REPO / "gencase" / "cli.py").exists(),
+                                   reason="gencase/cli.py not written yet")
+needs_solver = pytest.mark.skipif(not (REPO / "solver" / "cli.py").exists(),
+                                  reason="solver/cli.py not written yet")
+
+# Def file, study-variable values that rebuild the fixture case, fixture folder, dp
+SMALL_TANK = ["tankL=1", "depth=0.3", "tankH=0.5", "gap0=0.05", "constantsdef.coefh=1.0",
+              "constantsdef.coefsound=10"]
+AS_FIXTURE = [
+    ("01_cylinder_entry_2d/CylinderEntry2D_Def.xml", SMALL_TANK, "cylinder_entry_2d", 0.01),
+    ("03_wedge_entry_2d/WedgeEntry2D_Def.xml", SMALL_TANK, "wedge_entry_2d", 0.01),
+    ("02_cylinder_fall_2d/CylinderFall2D_Def.xml",
+     ["tankL=1", "depth=0.3", "tankH=0.6", "cylR=0.05", "drop=0.15", "constantsdef.coefh=1.0"],
+     "cylinder_fall_2d", 0.01),
+    ("05_dambreak_2d/DambreakVal2D_Def.xml", ["tankH=1"], "dambreak_2d", 0.02),
+]
+
+
+def setvars(src: Path, dst: Path, values: list[str]) -> None:
+    r = subprocess.run([sys.executable, str(EXAMPLES / "common" / "setvars.py"), str(src), str(dst), *values],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+
+
+def gencase(def_xml: Path, out: Path, dp: float) -> None:
+    r = subprocess.run([str(BIN / "gencase"), str(def_xml.with_suffix("")), str(out / "Case"), f"-dp:{dp}"],
+                       capture_output=True, text=True, timeout=300, env=ENV)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr
+
+
+def summary(case_xml: Path) -> dict:
+    """Counts per type and the floating data of a Case.xml."""
+    tree = etree.parse(str(case_xml), etree.XMLParser(resolve_entities=False, no_network=True))
+    s = {el.tag: int(el.get("count")) for el in tree.find(".//particles/_summary") if el.get("count")}
+    for tag in ("massbody", "masspart"):
+        el = tree.find(f".//particles/floating/{tag}")
+        if el is not None:
+            s[tag] = float(el.get("value"))
+    return s
+
+
+def test_setvars_rejects_unknown_names(tmp_path):
+    src = EXAMPLES / "01_cylinder_entry_2d" / "CylinderEntry2D_Def.xml"
+    r = subprocess.run([sys.executable, str(EXAMPLES / "common" / "setvars.py"), str(src),
+                        str(tmp_path / "x.xml"), "noSuchVar=1"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1 and "noSuchVar" in r.stderr and "Traceback" not in r.stderr
+    assert not (tmp_path / "x.xml").exists()
+
+
+@needs_gencase
+@pytest.mark.parametrize("def_file, values, fixture, dp", AS_FIXTURE, ids=[a[2] for a in AS_FIXTURE])
+def test_def_file_rebuilds_the_real_gencase_fixture(def_file, values, fixture, dp, tmp_path):
+    setvars(EXAMPLES / def_file, tmp_path / "Def.xml", values)
+    gencase(tmp_path / "Def.xml", tmp_path, dp)
+    ref = FIXTURES / "gencase" / fixture / "Case.xml"
+    assert summary(tmp_path / "Case.xml") == pytest.approx(summary(ref), rel=1e-9)
+    ours, real = casedata.read_case_xml(tmp_path / "Case.xml"), casedata.read_case_xml(ref)
+    for key in ("dp", "h", "b", "massbound", "massfluid", "np", "nb", "nbf"):
+        assert ours[key] == pytest.approx(real[key], rel=1e-9), key
+
+
+STUDY = [("01_cylinder_entry_2d/CylinderEntry2D_Def.xml", 0.05, 0.4 / 5),
+         ("02_cylinder_fall_2d/CylinderFall2D_Def.xml", 0.05, 0.5),
+         ("03_wedge_entry_2d/WedgeEntry2D_Def.xml", 0.1, 0.2 / 5),
+         ("04_cylinder_entry_3d/CylinderEntry3D_Def.xml", 0.1, 0.4 / 5),
+         ("05_dambreak_2d/DambreakVal2D_Def.xml", 0.1, 1.0)]
+
+
+@needs_gencase
+@pytest.mark.parametrize("def_file, dp, tmax", STUDY, ids=[Path(s[0]).parent.name for s in STUDY])
+def test_study_def_files_at_coarse_dp(def_file, dp, tmax, tmp_path):
+    src = EXAMPLES / def_file
+    dst = tmp_path / src.name
+    dst.write_bytes(src.read_bytes())
+    gencase(dst, tmp_path, dp)
+    p = casedata.read_case_xml(tmp_path / "Case.xml")
+    assert p["dp"] == dp and p["data2d"] == (0.0 if "3d" in def_file else 1.0)
+    tree = etree.parse(str(tmp_path / "Case.xml"), etree.XMLParser(resolve_entities=False, no_network=True))
+    params = {e.get("key"): e.get("value") for e in tree.iterfind(".//execution/parameters/parameter")}
+    # the brief's times: entry until 0.3 m below the surface from 0.1 m above it at 5 m/s, ...
+    assert float(params["TimeMax"]) == pytest.approx(tmax, rel=1e-6)
+    gauges = tree.find(".//execution/special/gauges")
+    if "entry" in def_file:
+        force = gauges.find("force")
+        assert force.find("target").get("mkbound") == "10"
+        assert gauges.find("default/computedt").get("value") == "0"
+        assert float(params["TimeOut"]) == pytest.approx(tmax / 20, rel=1e-6)
+        for var in ("vEntry", "gap0", "tankL", "depth"):
+            assert var in p
+    s = summary(tmp_path / "Case.xml")
+    assert s["fluid"] > 0 and s["fixed"] > 0
+
+
+@needs_gencase
+@needs_solver
+@pytest.mark.parametrize("def_file, dp, tmax", STUDY[:3] + STUDY[4:], ids=lambda v: str(v))
+def test_a_few_solver_steps(def_file, dp, tmax, tmp_path):
+    src = EXAMPLES / def_file
+    dst = tmp_path / src.name
+    dst.write_bytes(src.read_bytes())
+    gencase(dst, tmp_path, dp)
+    r = subprocess.run([str(BIN / "dualsphysics"), str(tmp_path / "Case"), str(tmp_path), "-nsteps:3"],
+                       capture_output=True, text=True, timeout=600, env=ENV)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr
+    assert (tmp_path / "data" / "Part_0000.bi4").is_file() and (tmp_path / "Run.out").is_file()
+    if "entry" in def_file:
+        g = casedata.read_gauge(next(tmp_path.glob("GaugesForce_*.csv")))
+        # bottom 0.1 m above the water, farther than the kernel reach 2h: no force yet
+        assert len(g) >= 3 and (g["forcez"] == 0).all()
