@@ -6,7 +6,7 @@ output files need; it writes nothing.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +24,9 @@ from gencase.xmlread import Reader, children, load_xml
 
 _CASEDEF = {"constantsdef", "mkconfig", "geometry", "initials", "floatings", "properties", "motion",
             "normals", "vres", "patterns"}
-_NOT_SUPPORTED = {"initials", "properties", "normals", "vres", "patterns"}
+_INITIALS = {"velocity", "velwave", "velmesh", "densityuniform", "densitygradient", "densitydepth",
+             "densitymesh", "move", "moverandom", "rotateaxis"}
+_NOT_SUPPORTED = {"properties", "normals", "vres", "patterns"}
 
 
 @dataclass
@@ -46,7 +48,6 @@ class Case:
     moving_order: list[int]
     motion: etree._Element | None
     log_variables: str = ""
-    warnings: list[str] = field(default_factory=list)
 
     @property
     def mkboundfirst(self) -> int:
@@ -91,6 +92,26 @@ def _definition(rd: Reader, geometry: etree._Element, dp_override: float | None)
     return Lattice.build(dp, pmin, pmax, pref)
 
 
+def apply_initials(rd: Reader, initials: etree._Element | None, parts: Particles) -> None:
+    """``<initials><velocity mkfluid|mkbound= x y z/>``: uniform initial velocity of a block (spec §6.1)."""
+    if initials is None:
+        return
+    for el in children(initials):
+        if el.tag != "velocity":
+            raise rd.error(el, "not supported yet" if el.tag in _INITIALS else
+                           f"element '{el.tag}' is invalid inside <initials>")
+        if not rd.boolean(el, "active", True):
+            continue
+        if children(el):
+            raise rd.error(children(el)[0], "not supported yet")
+        kind = "mkfluid" if el.get("mkfluid") is not None else "mkbound"
+        mk = rd.integer(el, kind)
+        match = [b for b in parts.blocks if (b.kind == "fluid") == (kind == "mkfluid") and b.mktype == mk]
+        if not match:
+            raise rd.error(el, f"no particles with {kind} {mk}")
+        parts.vel[parts.slice(match[0])] = rd.vec(el, 0.0).astype(np.float32)
+
+
 def build_case(source: Path, name: str, dp_override: float | None = None) -> Case:
     """Run GenCase's steps on ``source`` (spec §1.2); DsphError on bad input."""
     tree = load_xml(source)
@@ -108,6 +129,8 @@ def build_case(source: Path, name: str, dp_override: float | None = None) -> Cas
     cd = ctes.read_constantsdef(rd, rd.child(casedef, "constantsdef"))
     mkc = rd.child(casedef, "mkconfig")
     rd.check_children(mkc, {"mkorientbound", "mkorientfluid"})
+    for c in children(mkc):  # they change the particle order inside blocks (rule not observed)
+        raise rd.error(c, "not supported yet")
     boundcount, fluidcount = rd.integer(mkc, "boundcount"), rd.integer(mkc, "fluidcount")
     if boundcount < 1 or fluidcount < 1 or boundcount + fluidcount > 255:
         raise rd.error(mkc, "boundcount and fluidcount must be >= 1 with at most 255 mk values in all")
@@ -152,6 +175,7 @@ def build_case(source: Path, name: str, dp_override: float | None = None) -> Cas
         if b.kind == "floating":
             floating[b.mktype] = body_data(rd, floats[b.mktype], parts.pos[parts.slice(b)], lat.dp,
                                            lat.dim, cd.rhop0, der.massbound)
+    apply_initials(rd, rd.child(casedef, "initials", required=False), parts)
     moving_order = [b.mktype for b in parts.blocks if b.kind == "moving"]
     return Case(name=name, source=source, tree=tree, rd=rd, lat=lat, cdef=cd, derived=der,
                 boundcount=boundcount, fluidcount=fluidcount, program=prog, parts=parts,

@@ -92,6 +92,7 @@ class Program:
         self.objids: dict[etree._Element, int] = {}  # one ObjId per drawing command (all its layers)
         self.shapefiles: list[ShapeFile] = []
         self.printed: list[str] = []
+        self.warnings: list[str] = []
         self.noperations = 0
         self.calling: list[str] = []
 
@@ -392,7 +393,12 @@ class Program:
         p = self._points(el, 6)
         if len(p) % 2:
             raise self.rd.error(el, f"expected an even number of <point> (two caps), found {len(p)}")
-        self._shape(el, shapes.prism(self.world(p)))
+        mesh = shapes.prism(self.world(p), oriented=True)
+        centre = self.world(p).mean(axis=0)[None, :]
+        if not mesh.inside(centre)[0]:
+            self.warnings.append(f"line {el.sourceline}: drawprism: the first cap does not turn towards the "
+                                 "second one, so only the outline is drawn (as GenCase does)")
+        self._shape(el, mesh)
 
     def c_drawpyramid(self, el):
         self._shape(el, shapes.pyramid(self.world(self._points(el, 4))))

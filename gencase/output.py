@@ -323,6 +323,7 @@ def case_out_text(case: Case, params: dict, written: list[str]) -> str:
           f"Domain points: {n[0]} x {n[1]} x {n[2]} = {n[0] * n[1] * n[2]:,}",
           f"Dimension: {'2-D (plane y=%g)' % o[1] if lat.twod else '3-D'}", ""]
     L += case.program.printed
+    L += [f"*** WARNING: {w}" for w in case.program.warnings]
     L += ["", "List of Points:"]
     for kind in KINDS:
         for b in p.blocks:

@@ -90,9 +90,11 @@ class Shape:
 class Mesh(Shape):
     """A shape made of planar polygonal faces, numbered from 1 (prism, pyramid, polygon, beach ...)."""
 
-    def __init__(self, faces: list[np.ndarray], closed: bool):
+    def __init__(self, faces: list[np.ndarray], closed: bool, fill_sign: int = 0):
         self.faces = [np.asarray(f, float) for f in faces]
         self.closed = closed
+        # 0: fill whatever the orientation; -1 / +1: fill only when the winding has that sign
+        self.fill_sign = fill_sign
 
     def bbox(self):
         allp = np.concatenate(self.faces)
@@ -102,8 +104,8 @@ class Mesh(Shape):
         if not self.closed:
             return np.zeros(len(p), bool)
         tris = [t for f in self.faces for t in _fan(f)]
-        # |winding| so that either vertex order fills the solid (see report: GenCase does not)
-        return np.abs(_winding(p, tris)) > 0.5
+        w = _winding(p, tris)
+        return (np.abs(w) if self.fill_sign == 0 else self.fill_sign * w) > 0.5
 
     def face_ids(self):
         return list(range(1, len(self.faces) + 1))
@@ -124,13 +126,18 @@ class Mesh(Shape):
         return [f for f in self.faces if len(f) >= 3]
 
 
-def prism(points: np.ndarray) -> Mesh:
-    """``drawprism``: N vertices of cap 1 then N of cap 2; faces 1 cap 1, 2 cap 2, 2+k side k (§5.6)."""
+def prism(points: np.ndarray, oriented: bool = False) -> Mesh:
+    """``drawprism``: N vertices of cap 1 then N of cap 2; faces 1 cap 1, 2 cap 2, 2+k side k (§5.6).
+
+    ``oriented``: fill only when cap 1's right-hand normal points towards cap 2, as GenCase does
+    (the other order gives only the outline, spec §5.6 [V]).
+    """
     n = len(points) // 2
     a, b = points[:n], points[n:]
     # side faces run against the caps so the mesh is consistently oriented (winding number)
     sides = [np.array([a[(k + 1) % n], a[k], b[k], b[(k + 1) % n]]) for k in range(n)]
-    return Mesh([a, b[::-1]] + sides, closed=True)
+    # cap 1 in GenCase's order faces into the solid, so its interior has winding -1 here
+    return Mesh([a, b[::-1]] + sides, closed=True, fill_sign=-1 if oriented else 0)
 
 
 def pyramid(points: np.ndarray) -> Mesh:

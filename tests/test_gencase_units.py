@@ -225,3 +225,30 @@ def test_dp_override_on_fixture(tmp_path):
     x = read_casexml(tmp_path / "Case.xml")
     # fluid 0..1 x 0..2 minus the wall's bottom row and its left column up to z=1 (geometry of the Def)
     assert x.nfluid == 25 * 50 + 25 and x.constants.dp == 0.04
+
+
+WEDGE = ('<setmkfluid mk="0" /><drawpoint x="0" y="0" z="0" /><setmkbound mk="1" /><drawprism>'
+         '<point x="1" y="-0.1" z="1" /><point x="{a}" y="-0.1" z="1.5" /><point x="{b}" y="-0.1" z="1.5" />'
+         '<point x="1" y="0.1" z="1" /><point x="{a}" y="0.1" z="1.5" /><point x="{b}" y="0.1" z="1.5" />'
+         '</drawprism>')
+
+
+def test_prism_vertex_order(tmp_path):
+    """Spec §5.6 [V]: cap 1 clockwise in the x-z view fills the prism; the other order only its outline."""
+    filled = make_case(tmp_path, WEDGE.format(a=0.5, b=1.5), dp=0.01, xmin=-0.05, xmax=2.0)
+    outline = make_case(tmp_path, WEDGE.format(a=1.5, b=0.5), dp=0.01, xmin=-0.05, xmax=2.0)
+    nf, no = len(block(filled, "fixed", 1)), len(block(outline, "fixed", 1))
+    # triangle of base 1 m, height 0.5 m at dp 0.01: ~0.25 m^2 / 1e-4 m^2 nodes inside
+    assert 2500 < nf < 2500 + 230 and no < 0.15 * nf
+    assert outline.program.warnings and not filled.program.warnings
+
+
+def test_initial_velocity(tmp_path):
+    src = tmp_path / "V_Def.xml"
+    body = ('<setmkfluid mk="0" /><drawbox><boxfill>solid</boxfill><point x="0" y="-1" z="0" />'
+            '<size x="1" y="2" z="1" /></drawbox>')
+    text = DEF.format(body=body, dp=0.1, xmin=-0.5, xmax=2.5, lb=1, lf=1)
+    src.write_text(text.replace("    </casedef>", '<initials><velocity mkfluid="0" x="0.5" y="0" z="-1" />'
+                                                 "</initials>\n    </casedef>"))
+    c = build_case(src, "V")
+    np.testing.assert_array_equal(c.parts.vel, np.tile(np.float32([0.5, 0, -1]), (121, 1)))
