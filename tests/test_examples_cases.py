@@ -119,7 +119,7 @@ def test_study_def_files_at_coarse_dp(def_file, dp, tmax, tmp_path):
 
 @needs_gencase
 @needs_solver
-@pytest.mark.parametrize("def_file, dp, tmax", STUDY[:3] + STUDY[4:], ids=lambda v: str(v))
+@pytest.mark.parametrize("def_file, dp, tmax", STUDY, ids=[Path(s[0]).parent.name for s in STUDY])
 def test_a_few_solver_steps(def_file, dp, tmax, tmp_path):
     src = EXAMPLES / def_file
     dst = tmp_path / src.name

@@ -1,0 +1,52 @@
+"""The main example end to end: 01_cylinder_entry_2d/run.sh with the real tools at a tiny resolution.
+
+Checks the products (force gauge CSV at every step, VTK, ComputeForces CSV, C_S figure and summary)
+and one physical fact of the real DualSPHysics runs (shared/perf-reference.md): the force on the
+cylinder starts when its bottom is one kernel reach 2h from the water.
+"""
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from conftest import EXAMPLES, REPO
+
+sys.path.insert(0, str(EXAMPLES))
+from common import analysis, casedata  # noqa: E402
+
+BIN = Path(sys.executable).parent
+TOOL_PACKAGES = {"GENCASE": "gencase/cli.py", "DUALSPHYSICS": "solver/cli.py", "PARTVTK": "partvtk/cli.py",
+                 "COMPUTEFORCES": "measuretool/computeforces_cli.py"}
+TOOL_COMMANDS = {"GENCASE": "gencase", "DUALSPHYSICS": "dualsphysics", "PARTVTK": "partvtk",
+                 "COMPUTEFORCES": "computeforces"}
+missing = [p for p in TOOL_PACKAGES.values() if not (REPO / p).exists()]
+
+
+@pytest.mark.skipif(bool(missing), reason=f"tools not written yet: {', '.join(missing)}")
+def test_cylinder_entry_run_sh_end_to_end(tmp_path):
+    out = tmp_path / "run"
+    env = dict(os.environ, PYTHON=sys.executable, OUT=str(out), DP="0.02", V="5", TANKL="2.0", DEPTH="0.5",
+               PYTHONPATH=os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")]))
+    env.update({k: str(BIN / v) for k, v in TOOL_COMMANDS.items()})
+    r = subprocess.run(["bash", str(EXAMPLES / "01_cylinder_entry_2d" / "run.sh")], env=env,
+                       capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    assert (out / "CS.png").stat().st_size > 10_000
+    assert len(list((out / "particles").glob("PartFluid_*.vtk"))) >= 20
+    forces = casedata.read_dsph_csv(out / "csv" / "ForceCylinder.csv")
+    assert len(forces) >= 20
+    summary = pd.read_csv(out / "cs_summary.csv", comment="#")
+    assert math.isfinite(summary["peak_cs_raw"].iloc[0]) and summary["peak_cs_raw"].iloc[0] > 0
+    df, p = analysis.cylinder_cs(out)
+    assert len(df) > 500  # one gauge row per step
+    # first force when the bottom is 2h above the water (+- one dp): DualSPHysics 5.5 ms early at
+    # dp 0.01, h 0.0141, 5 m/s
+    first = df.loc[df["cs"].abs() > 0, "time"].iloc[0]
+    reach = (p["gap0"] - p["vEntry"] * first)
+    assert reach == pytest.approx(2 * p["h"], abs=p["dp"])
