@@ -172,7 +172,8 @@ class Cylinder(Shape):
 
     def inside(self, p):
         t, r = self._tr(p)
-        return (t >= 0) & (t <= self.length) & (r <= self.r)
+        e = _TOL * self.length  # nodes on the surface count as inside whatever the round-off
+        return (t >= -e) & (t <= self.length + e) & (r <= self.r * (1 + _TOL))
 
     def face_ids(self):
         return [1, 2, 3]
@@ -219,7 +220,7 @@ class Ellipsoid(Shape):
         return np.linalg.norm((p - self.c) / self.rad, axis=1)
 
     def inside(self, p):
-        return self._rho(p) <= 1.0
+        return self._rho(p) <= 1.0 + _TOL
 
     def face_ids(self):
         return [1]

@@ -252,3 +252,56 @@ def test_initial_velocity(tmp_path):
                                                  "</initials>\n    </casedef>"))
     c = build_case(src, "V")
     np.testing.assert_array_equal(c.parts.vel, np.tile(np.float32([0.5, 0, -1]), (121, 1)))
+
+
+DEF3D = DEF.replace('y="0" z="{xmin}"', 'y="{xmin}" z="{xmin}"') \
+    .replace('y="0" z="{xmax}"', 'y="{xmax}" z="{xmax}"')
+
+
+def make_case3d(tmp_path, body, dp=0.05, xmin=-0.5, xmax=1.5):
+    src = tmp_path / "T3_Def.xml"
+    src.write_text(DEF3D.format(body='<setmkfluid mk="0" /><drawpoint x="0" y="0" z="0" />' + body,
+                                dp=dp, xmin=xmin, xmax=xmax, lb=1, lf=1))
+    return build_case(src, "T3")
+
+
+def test_cylinder_3d_rotation_invariance(tmp_path):
+    """A cylinder along z, and the same one turned by <rotate> to lie along y, cover the same node count;
+    in solid mode it is the lattice count of r <= R, 0 <= z <= L."""
+    cyl = ('<setmkbound mk="0" />{rot}<drawcylinder radius="0.3"><point x="0" y="0" z="0" />'
+           '<point x="0" y="0" z="0.6" /></drawcylinder>')
+    solid = '<setdrawmode mode="solid" />'
+    a = make_case3d(tmp_path, cyl.format(rot=solid + '<move x="0.5" y="0.5" z="0.2" />'))
+    b = make_case3d(tmp_path, cyl.format(rot=solid + '<move x="0.5" y="0.2" z="0.5" />'
+                                                     '<rotate ang="90" x="1" y="0" z="0" />'))
+    i = np.arange(-6, 7)
+    x, y, z = np.meshgrid(i, i, np.arange(0, 13), indexing="ij")
+    expect = np.sum(np.hypot(x, y) <= 6 + 1e-9)
+    assert len(block(a, "fixed", 0)) == len(block(b, "fixed", 0)) == expect
+    pb = block(b, "fixed", 0)
+    assert np.ptp(pb[:, 1]) == pytest.approx(0.6) and np.ptp(pb[:, 2]) == pytest.approx(0.6)
+
+
+def test_sphere_volume(tmp_path):
+    body = '<setmkbound mk="0" /><drawsphere radius="0.4"><point x="0.5" y="0.5" z="0.5" /></drawsphere>'
+    c = make_case3d(tmp_path, body, dp=0.02)
+    n = len(block(c, "fixed", 0))
+    # full mode: the sphere of radius R + dp/2 (rule of the fixture disc), within 1 % of its volume
+    assert n * 0.02 ** 3 == pytest.approx(4 / 3 * np.pi * 0.41 ** 3, rel=0.01)
+
+
+def test_extrude_and_polygon_equal_box(tmp_path):
+    box = ('<setmkbound mk="0" /><drawbox><boxfill>solid</boxfill><point x="0.2" y="-1" z="0.2" />'
+           '<size x="0.6" y="2" z="0.4" /></drawbox>')
+    sq = '<point x="0.2" y="{y}" z="0.2" /><point x="0.8" y="{y}" z="0.2" />' \
+         '<point x="0.8" y="{y}" z="0.6" /><point x="0.2" y="{y}" z="0.6" />'
+    ext = (f'<setmkbound mk="0" /><drawextrude closed="true">{sq.format(y=-0.1)}'
+           '<extrude x="0" y="0.2" z="0" /></drawextrude>')
+    poly = f'<setmkbound mk="0" /><drawpolygon>{sq.format(y=0)}</drawpolygon>'
+    beach = '<setmkbound mk="0" /><drawbeach>' + sq.format(y=0) + '</drawbeach>'
+    fluid = '<setmkfluid mk="0" /><drawpoint x="0" y="0" z="0" />'
+    ref = block(make_case(tmp_path, fluid + box), "fixed", 0)
+    assert len(ref) == 7 * 5
+    for body in (ext, poly, beach):
+        got = block(make_case(tmp_path, fluid + body), "fixed", 0)
+        np.testing.assert_allclose(got, ref, atol=1e-12)
