@@ -100,6 +100,46 @@ def move_particles(step: MotionStep, pos: np.ndarray, dt: float, data2d: bool
     return pos + d, (d / dt).astype(np.float32)
 
 
+def reference_particles(idp: np.ndarray, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Three reference particles of one moving or floating body, for PartMotionRef.ibi4 (spec §2.7).
+
+    As JComputeMotionRef::ComputeRefPoints: the particles closest to the 8 corners of the body's
+    bounding box (corner order x-y-z min..max as in the C++ loop, first particle in id order on
+    ties, repeats dropped); then the one furthest from the first goes second, and the one
+    furthest from the line through those two goes third.
+
+    Parameters
+    ----------
+    idp : (n,) ids of the body's particles, ascending.
+    pos : (n, 3) float64 positions at the start of the run.
+
+    Returns
+    -------
+    (ids (k,), positions (k, 3), distances from the first x 1.1 (k,)), k = min(3, distinct).
+    """
+    pmin, pmax = pos.min(axis=0), pos.max(axis=0)
+    corners = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
+    sel: list[int] = []
+    for c in corners:
+        pm = np.where(np.array(c, dtype=bool), pmax, pmin)
+        i = int(np.argmin(np.sqrt(np.sum((pos - pm) ** 2, axis=1))))   # first minimum
+        if i not in sel:
+            sel.append(i)
+    if len(sel) > 1:
+        d = [np.linalg.norm(pos[j] - pos[sel[0]]) for j in sel[1:]]
+        k = 1 + int(np.argmax(d))
+        sel[1], sel[k] = sel[k], sel[1]
+    if len(sel) > 2:
+        a, b = pos[sel[0]], pos[sel[1]]
+        ab = (b - a) / np.linalg.norm(b - a)
+        d = [np.linalg.norm(np.cross(pos[j] - a, ab)) for j in sel[2:]]
+        k = 2 + int(np.argmax(d))
+        sel[2], sel[k] = sel[k], sel[2]
+    sel = sel[:3]
+    ps = pos[sel]
+    return idp[sel], ps, np.sqrt(np.sum((ps - ps[0]) ** 2, axis=1)) * 1.1
+
+
 # ----------------------------------------------------------------------------------------------
 # 4x4 transformations (JMatrix4d): points are columns, ``a @ b`` applies b first.
 

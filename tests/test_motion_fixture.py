@@ -8,7 +8,8 @@ import pytest
 
 from dsph.bi4 import read_bi4
 from dsph.casexml import read_casexml
-from solver.motion import MotionSystem, move_particles
+from dsph.files import read_case_bi4, read_motion_ref
+from solver.motion import MotionSystem, move_particles, reference_particles
 
 
 def moving_block(path, first, count, pos_name):
@@ -46,3 +47,16 @@ def test_from_case_file_reads_the_same_motion(fixtures_dir):
     assert len(a) == len(b) == 1
     np.testing.assert_array_equal(a[0].displacement, [0, 0, -0.05])
     np.testing.assert_array_equal(a[0].displacement, b[0].displacement)
+
+
+@pytest.mark.parametrize("case, begin, count", [("cylinder_entry_2d", 615, 349),
+                                                 ("cylinder_fall_2d", 675, 97)])
+def test_reference_particles_match_real_partmotionref(fixtures_dir, case, begin, count):
+    start = read_case_bi4(fixtures_dir / "gencase" / case / "Case.bi4")
+    sel = (start.idp >= begin) & (start.idp < begin + count)
+    o = np.argsort(start.idp[sel])
+    ids, ps, dis = reference_particles(start.idp[sel][o], start.pos[sel][o])
+    real = read_motion_ref(fixtures_dir / "solver" / case / "data" / "PartMotionRef.ibi4").head
+    np.testing.assert_array_equal(ids, real.id)
+    np.testing.assert_array_equal(ps, real.ps)
+    np.testing.assert_array_equal(dis, real.dis)
