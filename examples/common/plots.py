@@ -75,6 +75,7 @@ def cs_single(run: Run, path: str | Path) -> Path:
     ax.set_ylim(bottom=min(0.0, float(np.nanmin(df["cs"])) if len(df) else 0.0))
     ax.legend(fontsize=7)
     ax.set_title(f"Cylinder water entry: {lab}")
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
     _method_note(fig, smoothing.describe(analysis.CS_SMOOTH_WIDTH, "vt/r"))
     return save(fig, path)
 
@@ -144,6 +145,7 @@ def peak_cs(table: pd.DataFrame, xcol: str, xlabel: str, path: str | Path, title
     ax.set_ylim(bottom=0)
     ax.legend(fontsize=7)
     ax.set_title(title)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
     lo, hi = analysis.CS_PEAK_WINDOW
     _method_note(fig, f"peak over {lo:g} <= vt/r <= {hi:g}; "
                  + smoothing.describe(analysis.CS_SMOOTH_WIDTH, "vt/r"))
@@ -188,6 +190,7 @@ def wedge_deadrise(table: pd.DataFrame, path: str | Path) -> Path:
     ax.set_ylabel("C_w = F tan^2(beta) / (rho V^3 t)")
     ax.set_ylim(bottom=0)
     ax.legend(fontsize=7)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
     lo, hi = analysis.WEDGE_WINDOW
     _method_note(fig, f"mean (bars: min-max) of the raw coefficient over {lo:g} <= penetration/height"
                  f" <= {hi:g}")
@@ -202,10 +205,10 @@ def penetration(runs: Sequence[Run], path: str | Path) -> Path:
         exp = casedata.read_ref(f"greenhow_lin_1983_{case}_experimental_sun2018")
         bem = casedata.read_ref(f"greenhow_lin_1983_{case}_bem_sun2018")
         sph = casedata.read_ref(f"greenhow_lin_1983_{case}_sph_sun2018")
-        for ref, style, name in ((exp, "ks", "Greenhow & Lin (1983), exp."),
-                                 (bem, "k--", "BEM (Sun et al. 2018)"),
-                                 (sph, "k:", "delta+SPH (Sun et al. 2018)")):
-            ax.plot(ref["t_sqrt_g_over_D"], ref["penetration_over_D"], style, lw=1, label=name)
+        for ref, style, ref_name in ((exp, "ks", "Greenhow & Lin (1983), exp."),
+                                     (bem, "k--", "BEM (Sun et al. 2018)"),
+                                     (sph, "k:", "delta+SPH (Sun et al. 2018)")):
+            ax.plot(ref["t_sqrt_g_over_D"], ref["penetration_over_D"], style, lw=1, label=ref_name)
         for k, (df, p, lab) in enumerate(runs):
             if ("HB" if p["rhoBody"] < 750 else "NB") == case:
                 ax.plot(df["tstar"], df["pen"], "o-", ms=2, color=f"C{k % 10}", label=lab)
