@@ -227,3 +227,43 @@ def test_bad_motion_input(body, element, what):
 def test_refs_must_match_moving_blocks():
     with pytest.raises(DsphError, match="2 moving blocks but 1 objreal"):
         system('<objreal ref="0"><begin mov="1" start="0"/><wait id="1" duration="1"/></objreal>', nblocks=2)
+
+
+def test_mvcirace_and_mvcirsinu_move_the_reference_point_on_the_circle():
+    axis = '<axisp1 x="0" y="0" z="0"/><axisp2 x="0" y="0" z="1"/>'
+    ace = system('<objreal ref="0"><begin mov="1" start="0"/><mvcirace id="1" duration="9">'
+                 f'<ace ang="20"/><velini ang="5"/><ref x="1" y="0" z="0"/>{axis}</mvcirace></objreal>')
+    p, _ = run(ace, [[1.0, 0.0, 0.0]], 0.8)
+    ang = math.radians(5 * 0.8 + 0.5 * 20 * 0.64)
+    np.testing.assert_allclose(p[0], rot_about([1, 0, 0], np.zeros(3), [0, 0, -1], ang), atol=1e-10)
+    sinu = system('<objreal ref="0"><begin mov="1" start="0"/><mvcirsinu id="1" duration="9">'
+                  '<freq v="1"/><ampl v="30"/><phase v="0"/><ref x="1" y="0" z="0"/>'
+                  f'{axis}</mvcirsinu></objreal>')
+    p, _ = run(sinu, [[2.0, 0.0, 0.0]], 0.2)
+    ang = math.radians(30 * math.sin(2 * math.pi * 0.2))
+    d = rot_about([1, 0, 0], np.zeros(3), [0, 0, -1], ang) - [1, 0, 0]
+    np.testing.assert_allclose(p[0], [2.0, 0, 0] + d, atol=1e-10)
+
+
+def test_matrix_motion_velocity_and_2d_y_kept():
+    ms = system('<objreal ref="0"><begin mov="1" start="0"/><mvrot id="1" duration="9"><vel ang="45"/>'
+                '<axisp1 x="0" y="-1" z="0"/><axisp2 x="0" y="1" z="0"/></mvrot></objreal>', data2d=True)
+    st = ms.step(0.0, 0.01)[0]
+    assert not st.linear
+    pos, vel = move_particles(st, np.array([[1.0, 0.0, 0.0]]), 0.01, True)
+    assert pos[0, 1] == 0.0
+    np.testing.assert_allclose(vel[0], (pos[0] - [1, 0, 0]) / 0.01, rtol=1e-6)
+    assert np.linalg.norm(vel[0]) == pytest.approx(math.radians(45), rel=1e-4)
+
+
+def test_mvnull_never_moves_and_time_must_not_go_back():
+    ms = system('<objreal ref="0"><begin mov="1" start="0"/><mvnull id="1"/></objreal>')
+    assert ms.step(0.0, 0.1) == [] and ms.step(0.1, 0.1) == []
+    with pytest.raises(DsphError, match="after it reached"):
+        ms.step(0.05, 0.1)
+
+
+def test_bad_anglesunits():
+    with pytest.raises(DsphError, match="anglesunits must be"):
+        system('<objreal ref="0"><begin mov="1" start="0"/><mvrot id="1" duration="1" anglesunits="grad">'
+               '<vel ang="1"/><axisp1 x="0" y="0" z="0"/><axisp2 x="0" y="0" z="1"/></mvrot></objreal>')
