@@ -15,15 +15,15 @@ neighbours in the fixed cell order (z, y, contiguous x strip, cell-sorted partic
 ``prange`` over target particles without atomics: results do not depend on the thread count.
 
 The float32 constants travel in one array indexed by the ``C_*`` names below
-(:func:`pack_constants`).
+(:func:`pack_constants`); kernel functions and constants come from :mod:`dsph.kernels`
+(Wendland: KA=awen, KB=bwenh; cubic: KA..KF = a2, c1, d1, c2, a24, 1/W(Δp)).
 """
 from __future__ import annotations
-
-import math
 
 import numpy as np
 from numba import njit, prange
 
+from dsph.kernels import KernelConstants, cubic_fac, cubic_tensil, wendland_fac
 from solver.density_diffusion import fourtakas, molteni
 from solver.viscosity import artificial_coef, laminar_coef
 
@@ -40,25 +40,6 @@ TYPE_FIXED, TYPE_MOVING, TYPE_FLOATING, TYPE_FLUID = 0, 1, 2, 3
 ALMOSTZERO = np.float32(1e-18)
 
 
-def kernel_constants(kernel: int, h: float, dim3: bool) -> tuple[float, ...]:
-    """Kernel constants as DualSPHysics codes them [FunSphKernel.h, solver-numerics §1.3].
-
-    Wendland: ``(awen, bwenh)`` with the coded decimals 0.557/h², −2.7852/h⁴ (2D) and
-    0.41778/h³, −2.08891/h⁵ (3D).  Cubic: ``(a2, c1, d1, c2, a24, odwdeltap)`` with
-    :math:`\\alpha_D=10/(7\\pi h^2)` (2D) or :math:`1/(\\pi h^3)` (3D), :math:`A=\\alpha_D/h`,
-    ``c1=-3A``, ``d1=9A/4``, ``c2=-3A/4``, ``a24=α/4`` and ``odwdeltap=1/W(q=2/3)``.
-    """
-    if kernel == KERNEL_WENDLAND:
-        if dim3:
-            return (0.41778 / (h * h * h), -2.08891 / (h * h * h * h * h))
-        return (0.557 / (h * h), -2.7852 / (h * h * h * h))
-    a2 = 1.0 / (math.pi * h ** 3) if dim3 else 10.0 / (7.0 * math.pi * h ** 2)
-    aa = a2 / h
-    deltap = 1.0 / 1.5
-    wdeltap = a2 * (1.0 - 1.5 * deltap * deltap + 0.75 * deltap ** 3)
-    return (a2, -3.0 * aa, 2.25 * aa, -0.75 * aa, 0.25 * a2, 1.0 / wdeltap)
-
-
 def pack_constants(*, h: float, kernel: int, dim3: bool, cs0: float, visco: float,
                    visco_bound_factor: float, ddt_value: float, gz: float, b: float, rho0: float,
                    gamma: float, massfluid: float, massbound: float) -> np.ndarray:
@@ -72,8 +53,11 @@ def pack_constants(*, h: float, kernel: int, dim3: bool, cs0: float, visco: floa
     c[C_H] = hf
     c[C_FOURH2] = np.float32(2.0 * hf) ** 2
     c[C_ETA2] = np.float32(0.1 * hf) ** 2
-    kc = kernel_constants(kernel, hf, dim3)
-    c[C_KA:C_KA + len(kc)] = kc
+    k = KernelConstants.compute(hf, 3 if dim3 else 2)
+    if kernel == KERNEL_WENDLAND:
+        c[C_KA], c[C_KB] = k.awen, k.bwenh
+    else:
+        c[C_KA:C_KF + 1] = (k.cubic_a2, k.cubic_c1, k.cubic_d1, k.cubic_c2, k.cubic_a24, k.cubic_od_wdeltap)
     c[C_CS0] = cs0
     c[C_VISCO] = visco
     c[C_VISCOB] = np.float32(visco) * np.float32(visco_bound_factor)
@@ -90,47 +74,10 @@ def pack_constants(*, h: float, kernel: int, dim3: bool, cs0: float, visco: floa
 
 @njit(cache=True, inline="always")
 def kernel_fac(rr2, cte, kernel):
-    """:math:`F=\\frac1r\\frac{dW}{dr}` for :math:`r^2` inside the support (float32).
-
-    Wendland: :math:`\\beta_D(1-q/2)^3`; cubic: :math:`A(-3q+\\frac94q^2)/r` for
-    :math:`r\\le h`, :math:`-\\frac34A(2-q)^2/r` beyond (solver-numerics §1.3).
-    """
-    rad = np.sqrt(rr2)
-    qq = rad / cte[C_H]
+    """:math:`F=\\frac1r\\frac{dW}{dr}` of the chosen kernel (float32, :mod:`dsph.kernels`)."""
     if kernel == KERNEL_WENDLAND:
-        wqq1 = np.float32(1.0) - np.float32(0.5) * qq
-        return cte[C_KB] * wqq1 * wqq1 * wqq1
-    if rad > cte[C_H]:
-        wqq2 = np.float32(2.0) - qq
-        return (cte[C_KD] * wqq2 * wqq2) / rad
-    return (cte[C_KB] * qq + cte[C_KC] * qq * qq) / rad
-
-
-@njit(cache=True, inline="always")
-def cubic_wab(rr2, cte):
-    """Cubic spline :math:`W`: :math:`\\alpha_D(1-\\frac32q^2+\\frac34q^3)` for :math:`r\\le h`,
-    :math:`\\frac14\\alpha_D(2-q)^3` beyond (solver-numerics §1.3)."""
-    rad = np.sqrt(rr2)
-    qq = rad / cte[C_H]
-    if rad > cte[C_H]:
-        wqq2 = np.float32(2.0) - qq
-        return cte[C_KE] * wqq2 * wqq2 * wqq2
-    return cte[C_KA] * (np.float32(1.0) + (np.float32(0.75) * qq - np.float32(1.5)) * qq * qq)
-
-
-@njit(cache=True, inline="always")
-def cubic_tensil(rr2, cte, rhoa, pa, rhob, pb):
-    """Monaghan tensile correction of the cubic kernel (solver-numerics §1.3).
-
-    .. math:: T_{ab}=(W_{ab}/W_{\\Delta p})^4(R_a+R_b),\\quad R_k=0.01\\,p_k/\\rho_k^2\\ (p_k>0),
-              \\ -0.2\\,p_k/\\rho_k^2\\ (p_k\\le0)
-    """
-    fab = cubic_wab(rr2, cte) * cte[C_KF]
-    fab *= fab
-    fab *= fab
-    ta = (pa / (rhoa * rhoa)) * (np.float32(0.01) if pa > np.float32(0.0) else np.float32(-0.2))
-    tb = (pb / (rhob * rhob)) * (np.float32(0.01) if pb > np.float32(0.0) else np.float32(-0.2))
-    return fab * (ta + tb)
+        return wendland_fac(rr2, cte[C_H], cte[C_KB])
+    return cubic_fac(rr2, cte[C_H], cte[C_KB], cte[C_KC], cte[C_KD])
 
 
 @njit(cache=True, inline="always")
@@ -177,7 +124,7 @@ def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pos, vel, rho,
             # Momentum: pressure (+ cubic tensile correction).
             prs = (pra + prb) / (rhoa * rhob)
             if kernel == KERNEL_CUBIC:
-                prs += cubic_tensil(rr2, cte, rhoa, pra, rhob, prb)
+                prs += cubic_tensil(rr2, cte[C_H], cte[C_KA], cte[C_KE], cte[C_KF], pra, rhoa, prb, rhob)
             p_vpm = -prs * massb
             acx += p_vpm * frx
             if dim3:

@@ -131,9 +131,27 @@ class Simulation:
         self.passes = make_passes(self.dim3, self.kernel, self.visco_kind, self.ddt, self.floating)
         self.divide()
         self.interact()
+        self._warm_integrators()
         self.compile_time = _time.perf_counter() - t0
         self.dtstep.dtmodif = 0
         return self.compile_time
+
+    def _warm_integrators(self) -> None:
+        """Compile (or load) the update kernels by calling them on an empty particle range."""
+        st, cfg, g = self.state, self.cfg, self.cfg.gravity
+        if self.symplectic:
+            integ.symplectic_predictor(0, 0, 0.0, self.dom, g, st.pos_pre, st.vel_pre, st.rho_pre, st.ace,
+                                       st.ar, st.ptype, st.pos, st.vel, st.rho, st.outcode, self.dim3,
+                                       self.floating)
+            integ.symplectic_corrector(0, 0, 0.0, self.dom, g, st.pos_pre, st.vel_pre, st.rho_pre, st.ace,
+                                       st.ar, st.ptype, st.ace, st.pos, st.vel, st.rho, st.outcode, self.dim3,
+                                       self.floating, False)
+        else:
+            integ.verlet_fluid(0, 0, 0.0, 0.0, self.dom, g, st.pos, st.vel, st.rho, st.vel_m1, st.rho_m1,
+                               st.ace, st.ar, st.ptype, st.ace, st.outcode, st.vel_new, st.rho_new, self.dim3,
+                               self.floating, False)
+            integ.update_bound_density(0, 0.0, st.rho_m1, st.ar, np.float32(cfg.rho0), st.vel_new,
+                                       st.rho_new)
 
     def divide(self) -> int:
         """Cell division: exclusions leave the arrays, everything is re-sorted by cell (§7)."""
@@ -246,6 +264,34 @@ class Simulation:
                 newpos[:, 1] = self.cfg.posy2d
             st.pos[sel] = newpos
             st.vel[sel] = vel
+
+    def motion_ref_setup(self) -> tuple[list[int], np.ndarray, np.ndarray]:
+        """Three reference particles per moving block for PartMotionRef.ibi4.
+
+        pydsph picks the block's first id, the particle farthest from it and the particle
+        farthest from both (DualSPHysics' own choice rule is not in the spec).
+        """
+        st = self.state
+        mks, ids, ps = [], [], []
+        for b in self.case.blocks_of("moving"):
+            sel = np.nonzero((st.idp[:self.npb] >= b.begin) & (st.idp[:self.npb] < b.begin + b.count))[0]
+            pos = st.pos[sel]
+            i0 = int(np.argmin(st.idp[sel]))
+            d0 = np.linalg.norm(pos - pos[i0], axis=1)
+            i1 = int(np.argmax(d0))
+            i2 = int(np.argmax(d0 + np.linalg.norm(pos - pos[i1], axis=1)))
+            mks.append(b.mktype)
+            ids += [int(st.idp[sel[i]]) for i in (i0, i1, i2)]
+            ps += [pos[i] for i in (i0, i1, i2)]
+        self.ref_ids = np.array(ids, dtype=np.int64)
+        return mks, np.array(ids, dtype=np.uint32), np.array(ps, dtype=np.float64)
+
+    def motion_ref_positions(self) -> np.ndarray:
+        """Current positions of the reference particles (moving particles are never excluded)."""
+        st = self.state
+        order = np.argsort(st.idp[:self.npb])
+        k = order[np.searchsorted(st.idp[:self.npb], self.ref_ids, sorter=order)]
+        return st.pos[k].copy()
 
     # -- views -------------------------------------------------------------------------------
     def domain_box(self) -> tuple[np.ndarray, np.ndarray, int]:

@@ -1,0 +1,16 @@
+"""``dualsphysics`` console script (also ``python -m solver``)."""
+from __future__ import annotations
+
+from dsph.errors import cli_entry
+from solver import options
+from solver.runner import run
+
+
+@cli_entry(options.PROG)
+def main(argv: list[str]) -> int:
+    """Parse the command line and run the case; bad input -> one line on stderr, exit 1."""
+    opts = options.parse(argv)
+    if opts.help or opts.case is None:
+        print(options.help_text(), end="")
+        return 0
+    return run(opts)

@@ -1,0 +1,188 @@
+"""Command line of ``dualsphysics`` (bi4-and-tools.md §4.1–4.2).
+
+``dualsphysics <case> [<dirout>] [options]``: ``case`` is path+name without extension.
+Options are ``-WORD[:v1[:v2...]]`` (WORD case-insensitive, ``#`` starts a comment, ``-opt <file>``
+reads more tokens).  Parameter options come from the one table in :mod:`dsph.parameters`
+(XML values first, command line overrides); the rest are run options handled here.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from dsph import parameters as prm
+from dsph.errors import DsphError
+
+PROG = "dualsphysics"
+
+#: Options of the real solver that pydsph refuses, with the reason printed.
+UNSUPPORTED = {
+    "gpu": "GPU execution is not available in pydsph (use -cpu)",
+    "mdbc": "mDBC is not supported yet (use -dbc)",
+    "mdbc_noslip": "mDBC is not supported yet (use -dbc)",
+    "mdbc_freeslip": "mDBC is not supported yet (use -dbc)",
+    "vres": "variable resolution is not supported", "vres_fast": "variable resolution is not supported",
+    "vres_order": "variable resolution is not supported",
+    "vres_threshold": "variable resolution is not supported",
+    "ddtramp": "-ddtramp is not supported yet", "toutx": "-toutx (extra output) is not supported yet",
+    "restartchrono": "Chrono coupling is not supported", "svextraparts": "-svextraparts is not supported",
+    "domain_fixed": "-domain_fixed is not supported yet",
+}
+
+RUN_HELP = """Usage: dualsphysics <case> [<dirout>] [options]
+  <case>  path and name of the case without extension (reads <case>.xml and <case>.bi4)
+  <dirout> output directory (default: the case's directory)
+
+Run options:
+  -h                      this help
+  -opt <file>             read more options from a text file
+  -cpu                    run on the CPU (the only device; accepted for compatibility)
+  -ompthreads:<n>         number of threads (0: all cores)
+  -name <case> -dirout <dir> -runname <name> -dirdataout <sub>   paths ('.' = no data subfolder)
+  -nsteps:<n>             stop after n steps
+  -partbegin:<n> <dir>    restart from <dir>/Part_<n>.bi4
+  -sv:<list>              outputs: none, binx, info, csv, vtk (binx+info default)
+  -svres[:0/1]            write Run.csv (default 1)
+  -svtimers[:0/1] -stable -nortimes[:0/1] -createdirs[:0/1]   accepted
+Parameter options (override the XML <parameters>):
+"""
+
+
+@dataclass
+class RunOptions:
+    """Resolved command line."""
+
+    case: Path | None = None
+    dirout: Path | None = None
+    runname: str | None = None
+    dirdataout: str = "data"
+    threads: int = 0
+    nsteps: int | None = None
+    partbegin: int | None = None
+    partbegin_dir: Path | None = None
+    svres: bool = True
+    sv_binx: bool = True
+    sv_info: bool = True
+    overrides: dict = field(default_factory=dict)
+    help: bool = False
+
+
+def _tokens(argv: list[str], depth: int = 0) -> list[str]:
+    out: list[str] = []
+    it = iter(argv)
+    for a in it:
+        if a.lower() == "-opt":
+            try:
+                f = Path(next(it))
+            except StopIteration:
+                raise DsphError("-opt needs a file name", element="-opt") from None
+            if depth >= 10:
+                raise DsphError("-opt nested too deeply", file=f, element="-opt")
+            out += _tokens(f.read_text().split(), depth + 1)
+            continue
+        # An argument with spaces is split where a space is followed by - or #.
+        parts = a.replace(" -", "\0-").replace(" #", "\0#").split("\0") if " " in a else [a]
+        out += [p.strip() for p in parts if p.strip()]
+    return out
+
+
+def _bool(texts: list[str], word: str) -> bool:
+    if not texts or texts[0] == "":
+        return True
+    if texts[0] in ("0", "1"):
+        return texts[0] == "1"
+    raise DsphError(f"expected 0 or 1, not {texts[0]!r}", element=f"-{word}")
+
+
+def parse(argv: list[str]) -> RunOptions:
+    """Parse the command line into :class:`RunOptions`; bad options raise DsphError."""
+    o = RunOptions()
+    toks = _tokens(argv)
+    positional: list[str] = []
+    i = 0
+    while i < len(toks):
+        a = toks[i]
+        i += 1
+        if a.startswith("#"):
+            break
+        if not a.startswith("-"):
+            positional.append(a)
+            continue
+        a = a.split("#", 1)[0]
+        word, _, rest = a[1:].partition(":")
+        word = word.lower()
+        texts = rest.split(":") if rest else []
+        elem = f"-{word}"
+
+        def value_arg() -> str:
+            nonlocal i
+            if i >= len(toks):
+                raise DsphError("a value must follow this option", element=elem)
+            i += 1
+            return toks[i - 1]
+
+        if word in ("h", "help", "-help"):
+            o.help = True
+        elif word in ("cpu", "stable", "svtimers", "createdirs", "nortimes", "svdomainvtk", "svpips",
+                      "svnormals"):
+            pass
+        elif word in UNSUPPORTED:
+            raise DsphError(UNSUPPORTED[word], element=elem)
+        elif word == "cellmode":
+            if texts not in (["full"], ["2h"]):
+                raise DsphError("only -cellmode:full (2h cells) is supported", element=elem)
+        elif word == "ompthreads":
+            o.threads = _int(texts, elem, lo=0)
+        elif word == "nsteps":
+            o.nsteps = _int(texts, elem, lo=0)
+        elif word == "name":
+            o.case = Path(value_arg())
+        elif word == "dirout":
+            o.dirout = Path(value_arg())
+        elif word == "runname":
+            o.runname = value_arg()
+        elif word == "dirdataout":
+            o.dirdataout = value_arg()
+        elif word == "partbegin":
+            o.partbegin = _int(texts[:1], elem, lo=0)
+            o.partbegin_dir = Path(value_arg())
+        elif word == "svres":
+            o.svres = _bool(texts, word)
+        elif word == "sv":
+            names = [t.lower() for t in rest.split(",")] if rest else []
+            known = {"none", "binx", "bin", "info", "inf", "vtk", "csv", "all"}
+            bad = [n for n in names if n not in known]
+            if bad:
+                raise DsphError(f"unknown output format {bad[0]!r} (none, binx, info, vtk, csv)",
+                                element=elem)
+            if "none" in names:
+                o.sv_binx = any(n in ("binx", "bin") for n in names)
+                o.sv_info = any(n in ("info", "inf") for n in names)
+        else:
+            ov = prm.cli_override(word, texts)
+            if ov is None:
+                raise DsphError(f'Parameter "{a}" unrecognised or invalid', element=elem)
+            if ov.get("Boundary", 1) != 1:
+                raise DsphError(UNSUPPORTED["mdbc"], element=elem)
+            o.overrides.update(ov)
+    if positional:
+        o.case = Path(positional[0])
+    if len(positional) > 1:
+        o.dirout = Path(positional[1])
+    if len(positional) > 2:
+        raise DsphError(f"unexpected argument {positional[2]!r}", element="command line")
+    return o
+
+
+def _int(texts: list[str], elem: str, lo: int) -> int:
+    try:
+        v = int(texts[0])
+    except (IndexError, ValueError):
+        raise DsphError("expected an integer value (-word:<n>)", element=elem) from None
+    if v < lo:
+        raise DsphError(f"expected a value >= {lo}", element=elem)
+    return v
+
+
+def help_text() -> str:
+    return RUN_HELP + prm.cli_help() + "\n"

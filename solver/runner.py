@@ -1,0 +1,274 @@
+"""One solver run from the command line: load, run, record (the ``dualsphysics`` program).
+
+Phases: load Case.xml + Case.bi4 and resolve parameters (XML < command line) -> configure
+(derived constants, domain, kernels compiled or loaded from the numba cache, timed apart) ->
+initial cell division and Part_0000 -> steps until TimeMax (or -nsteps), a PART at the first step
+end past each TimeOut multiple -> summary, Run.csv, RunPARTs.csv.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import math
+import random
+import string
+import time as _time
+from pathlib import Path
+
+import numba
+import numpy as np
+
+from dsph import parameters as prm
+from dsph.casexml import read_casexml
+from dsph.errors import DsphError
+from dsph.files import read_case_bi4, read_part
+from dsph.kernels import KernelConstants
+from solver import runlog
+from solver.config import RunConfig
+from solver.options import RunOptions
+from solver.output import APP_NAME, DataWriter
+from solver.simulation import Simulation, SimulationAbort
+
+_PERIODIC_KEYS = ("XPeriodicIncY", "XPeriodicIncZ", "YPeriodicIncX", "YPeriodicIncZ", "ZPeriodicIncX",
+                  "ZPeriodicIncY", "XYPeriodic", "XZPeriodic", "YZPeriodic")
+
+
+def _check_supported(params: dict, case, file: str) -> None:
+    """Refuse, with one clear line, the features this solver does not implement yet."""
+    if int(params["Shifting"]) != 0:
+        raise DsphError("shifting is not supported by pydsph yet (use Shifting=0 / -shifting:none)",
+                        file=file, element='parameter key="Shifting"')
+    if int(params["ViscoTreatment"]) == 2:
+        raise DsphError("Laminar+SPS viscosity is not supported by pydsph yet (use -viscolam or -viscoart)",
+                        file=file, element='parameter key="ViscoTreatment"')
+    for k in _PERIODIC_KEYS:
+        if k in params:
+            raise DsphError("periodic boundaries are not supported by pydsph yet", file=file,
+                            element=f'parameter key="{k}"')
+    if str(params.get("DtFixedFile", "NONE")).upper() != "NONE":
+        raise DsphError("DtFixedFile is not supported yet", file=file, element='parameter key="DtFixedFile"')
+
+
+def _summary_lines(case) -> list[str]:
+    out = ["Particle summary:"]
+    for kind, label in (("fixed", "Fixed...."), ("moving", "Moving..."), ("floating", "Floating."),
+                        ("fluid", "Fluid....")):
+        blocks = case.blocks_of(kind)
+        n = sum(b.count for b in blocks)
+        if n:
+            b0 = blocks[0].begin
+            mks = ",".join(str(b.mk) for b in blocks)
+            out.append(f"  {label}: {n:,}  id:({b0}-{b0 + n - 1})   MKs:{len(blocks)} ({mks})")
+        else:
+            out.append(f"  {label}: 0")
+    out.append("")
+    out.append(f"Total particles: {case.np:,} (bound={case.nb:,} (fx={case.nfixed} mv={case.nmoving} "
+               f"ft={case.nfloat}) fluid={case.nfluid})")
+    return out
+
+
+def _fmt3(v) -> str:
+    return "(" + ",".join(f"{float(x):g}" for x in v) + ")"
+
+
+def run(opts: RunOptions) -> int:
+    """Execute one run; returns the exit code (DsphError for bad input or an aborted run)."""
+    if opts.case is None:
+        raise DsphError("no case given: dualsphysics <case> [<dirout>] [options]", element="command line")
+    case_path = Path(opts.case)
+    xml_file = Path(str(case_path) + ".xml")
+    bi4_file = Path(str(case_path) + ".bi4")
+    dirout = Path(opts.dirout) if opts.dirout is not None else case_path.parent
+    dirout.mkdir(parents=True, exist_ok=True)
+    dirdata = dirout if opts.dirdataout in (".", "") else dirout / opts.dirdataout
+    t_start = _time.perf_counter()
+    run_code = "".join(random.choice(string.ascii_lowercase + string.digits) for _ in range(8))
+    date0 = runlog.date_str()
+    log = runlog.RunLog(dirout / "Run.out")
+    log(APP_NAME, "=" * len(APP_NAME), f"[Initialising pydsph solver  {date0}]",
+        f'XmlFile="{xml_file}"', f'OutputDir="{dirout}"', f'OutputDataDir="{dirdata}"')
+
+    case = read_casexml(xml_file)
+    if case.app:
+        log(f"XML-App: {case.app}")
+    params = case.resolved_parameters(opts.overrides)
+    _check_supported(params, case, str(xml_file))
+    if opts.partbegin is not None:
+        particles = read_part(opts.partbegin_dir / f"Part_{opts.partbegin:04d}.bi4")
+        head = read_case_bi4(bi4_file).head
+    else:
+        particles = read_case_bi4(bi4_file)
+        head = particles.head
+    if (head.case_np, head.case_nfixed, head.case_nmoving, head.case_nfloat, head.case_nfluid) != (
+            case.np, case.nfixed, case.nmoving, case.nfloat, case.nfluid):
+        raise DsphError("Particle number does not match the case XML", file=str(bi4_file), element="CaseNp")
+    cfg = RunConfig.build(case, params, head.case_pos_min, head.case_pos_max)
+    nthreads = opts.threads or numba.config.NUMBA_NUM_THREADS
+    numba.set_num_threads(min(nthreads, numba.config.NUMBA_NUM_THREADS))
+    motion = None
+    if case.nmoving:
+        from solver.motion import MotionSystem
+        motion = MotionSystem.from_case(case)
+    sim = Simulation(case, particles, cfg, motion)
+    if opts.partbegin is not None:
+        sim.time = float(particles.time)
+        sim.nstep = int(particles.step)
+        sim.dtpre = float(particles.values.stats.get("SymplecticDtPre", cfg.dtini))
+
+    log(f"MapRealPos(border)={_fmt3(cfg.border_min)}-{_fmt3(cfg.border_max)}",
+        f"MapRealPos(final)={_fmt3(cfg.mapmin)}-{_fmt3(cfg.mapmax)}",
+        f"**{'3D' if cfg.dim3 else '2D'}-Simulation parameters:", f'CaseName="{case_path.name}"',
+        f'RunName="{opts.runname or case_path.name}"')
+    klines = KernelConstants.compute(cfg.h, 3 if cfg.dim3 else 2).runout_lines(sim.kernel)
+    for line in prm.format_runout(params, case.nfloat):
+        log(line)
+        if line.startswith("Kernel="):
+            log(*klines)
+    log(f"CaseNp={case.np:,}", f"CaseNbound={case.nb:,}", f"CaseNfixed={case.nfixed:,}",
+        f"CaseNmoving={case.nmoving:,}", f"CaseNfloat={case.nfloat:,}", f"CaseNfluid={case.nfluid:,}",
+        'PeriodicActive="None"', *cfg.derived_lines(), 'CellMode="Full"',
+        f"MapCells=({sim.grid.ncx},{sim.grid.ncy},{sim.grid.ncz})  ({sim.grid.ncells:,} cells)",
+        f'RunMode="pydsph numba - OpenMP-like prange (Threads:{numba.get_num_threads()})"', "",
+        *_summary_lines(case), "")
+
+    compile_s = sim.compile()
+    log(f"Compile (numba JIT or cache load) and first division: {compile_s:.3f} s")
+    tmax = float(params["TimeMax"])
+    tout = float(params["TimeOut"])
+    writer = DataWriter(dirdata, case, cfg, case_path.name, run_code, date0, head.case_pos_min,
+                        head.case_pos_max) if opts.sv_binx else None
+    parts_rows: list[dict] = []
+    cpart = int(opts.partbegin or 0)
+    state = {"last_wall": _time.perf_counter(), "last_step": sim.nstep, "dts": [], "dtmodif": 0,
+             "sim_start": _time.perf_counter(), "nout": dict(sim.nout), "maxcells": 0}
+
+    def save_part(cp: int) -> None:
+        st = sim.state
+        now = _time.perf_counter()
+        lo, hi, nct = sim.domain_box()
+        state["maxcells"] = max(state["maxcells"], nct)
+        out = sim.excluded.take()
+        nout_part = len(out[0])
+        dts = state["dts"]
+        npbin = int(sim.grid.beginb[sim.grid.ncells])
+        stats = {"NpTotal": case.np}
+        if sim.symplectic:
+            stats["SymplecticDtPre"] = sim.dtpre
+        nsteps_part = sim.nstep - state["last_step"]
+        stats.update(dtmean=(sim.time - (parts_rows[-1]["time"] if parts_rows else 0.0)) / nsteps_part
+                     if nsteps_part else 0.0, dtmin=min(dts) if dts else 0.0, dtmax=max(dts) if dts else 0.0,
+                     timesim=0.0, nct=nct, nctsize=sim.grid.ncells, npsim=st.np, npsize=len(st.idp),
+                     npnormal=st.np, npsave=st.np, npnew=0, noutpos=sim.nout[1], noutrho=sim.nout[2],
+                     noutmov=sim.nout[3], npbin=npbin, npbout=sim.npb - npbin, npf=st.np - sim.npb,
+                     npbper=0, npfper=0, cpualloc=0)
+        if writer is not None:
+            n = st.np
+            writer.part(cp, sim.time, sim.nstep, nout_part, (lo, hi), stats, st.idp[:n].copy(),
+                        st.pos[:n].copy(), st.vel[:n].copy(), st.rho[:n].copy())
+            writer.part_out(cp, sim.time, *out)
+        partrun = now - state["last_wall"]
+        dnout = {m: sim.nout[m] - state["nout"][m] for m in (1, 2, 3)}
+        parts_rows.append(dict(part=cp, time=sim.time, steps=nsteps_part, dtsmin=sim.dtstep.dtmodif
+                               - state["dtmodif"], partrun=partrun, npsave=st.np, npsim=st.np,
+                               npout=nout_part, nct=nct, simrun=now - state["sim_start"], npb=sim.npb,
+                               npf=st.np - sim.npb, noutpos=dnout[1], noutrho=dnout[2], noutmov=dnout[3],
+                               dtmin=stats["dtmin"], dtmax=stats["dtmax"],
+                               mem=sum(a.nbytes for a in vars(st).values() if isinstance(a, np.ndarray))
+                               / 2 ** 20, npalloc=len(st.idp), nctalloc=sim.grid.ncells))
+        if cp == 0 or opts.partbegin == cp:
+            log(f"Part_{cp:04d}  {st.np:>11,} ({100.0 * st.np / case.np:.1f}%) particles successfully stored",
+                "", f"[Initialising simulation ({run_code})  {runlog.date_str()}]", *runlog.TABLE_HEAD)
+        else:
+            simdt = sim.time - parts_rows[-2]["time"]
+            rate = partrun / simdt if simdt > 0 else 0.0
+            elapsed = now - state["sim_start"]
+            total_rate = elapsed / max(sim.time - (parts_rows[0]["time"]), 1e-300)
+            finish = _dt.datetime.now() + _dt.timedelta(seconds=max(tmax - sim.time, 0.0) * total_rate)
+            log.part_row(cp, sim.time, sim.nstep, nsteps_part, st.np, nct, rate, finish)
+            if nout_part:
+                log(f"  Particles out: {nout_part:,}  (total out: {sum(sim.nout.values()):,})  -  "
+                    f"Current np: {st.np:,}")
+        if writer is not None and writer.motion_ref is not None:
+            writer.motion_ref_part(cp, sim.time, sim.nstep, sim.motion_ref_positions())
+        state.update(last_wall=now, last_step=sim.nstep, dts=[], dtmodif=sim.dtstep.dtmodif,
+                     nout=dict(sim.nout))
+        log.flush()
+
+    if writer is not None and motion is not None:
+        writer.start_motion_ref(*sim.motion_ref_setup())
+    save_part(cpart)
+    tnext = tout * (math.floor(sim.time / tout + 1e-9) + 1)
+    bar = None
+    if runlog.is_terminal():
+        from tqdm import tqdm
+        bar = tqdm(total=tmax, unit="s(sim)",
+                   bar_format="{l_bar}{bar}| {n:.4f}/{total:.4f} s [{elapsed}<{remaining}]")
+        log.bar = bar
+    aborted = None
+    try:
+        while sim.time < tmax and (opts.nsteps is None or sim.nstep < opts.nsteps):
+            sim.step()
+            state["dts"].append(sim.dtpre if sim.symplectic else sim.dt_stats[-1])
+            if bar is not None:
+                bar.update(min(sim.time, tmax) - bar.n)
+            if sim.time >= tnext or (opts.nsteps is not None and sim.nstep >= opts.nsteps):
+                cpart += 1
+                save_part(cpart)
+                tnext = tout * (math.floor(sim.time / tout + 1e-9) + 1)
+    except SimulationAbort as e:
+        aborted = e
+    finally:
+        if bar is not None:
+            bar.close()
+            log.bar = None
+    t_end = _time.perf_counter()
+    sim_run = t_end - state["sim_start"]
+    total = t_end - t_start
+    log("", f"[Simulation {'aborted' if aborted else 'finished'}  {runlog.date_str()}]")
+    if aborted:
+        log(f"*** ABORTED: {aborted.oneline()}", "    (the last good PART written is kept)")
+    pss = case.np * max(sim.nstep - state.get("first_step", 0), 1) / max(sim_run, 1e-9)
+    log(f"Particles of simulation (initial): {case.np:,}",
+        f"DTs adjusted to DtMin............: {sim.dtstep.dtmodif:,}",
+        f"Excluded particles...............: {sum(sim.nout.values()):,}",
+        f"Total Runtime....................: {total:f} sec.",
+        f"Compile/cache-load time..........: {compile_s:f} sec. (not in the simulation runtime)",
+        f"Simulation Runtime...............: {sim_run:f} sec.",
+        f"Runtime per physical second......: {sim_run / max(sim.time, 1e-300):f} sec.",
+        f"Steps per second.................: {sim.nstep / max(sim_run, 1e-9):f}",
+        f"Particle-steps per second........: {pss:,.0f}",
+        f"Steps of simulation..............: {sim.nstep:,}",
+        f"PART files.......................: {len(parts_rows)}",
+        f"Maximum number of particles......: {case.np:,}",
+        f"Maximum number of cells..........: {state['maxcells']:,}",
+        "", "[Output files]",
+        "- Run.out....................: Log file of the simulation.",
+        "- Run.csv....................: One line CSV file with execution parameters and run data.",
+        "- RunPARTs.csv...............: Saves extra information of simulated PARTs.",
+        "- data/PartInfo.ibi4.........: Binary file with execution information for each instant.",
+        "- data/PartOut_000.obi4......: Binary file with particles excluded during simulation.",
+        "- data/Part_????.bi4.........: Binary file with particle data in different instants.",
+        "- data/Part_Head.ibi4........: Binary file with basic information of simulation data.")
+    if writer is not None and writer.motion_ref is not None:
+        log("- data/PartMotionRef.ibi4....: Binary file with reference points of moving bodies.")
+    log("", f"Finished execution (code={1 if aborted else 0}).")
+    log.flush()
+    runlog.write_run_parts(dirout / "RunPARTs.csv", parts_rows)
+    if opts.svres:
+        conf = (f"{case_path.name} - {'3D' if cfg.dim3 else '2D'} - DBC - "
+                f"{'Symplectic' if sim.symplectic else 'Verlet - (%d)' % int(params['VerletSteps'])} - "
+                f"{'Wendland' if sim.kernel == 2 else 'Cubic'} - "
+                f"Visco_{prm.PARAMETERS['ViscoTreatment'].choices[sim.visco_kind]}"
+                f"({float(params['Visco']):g}b{float(params['ViscoBoundFactor']):g})"
+                + (f" - DDT{sim.ddt}({float(params['DensityDTvalue']):g})" if sim.ddt else "")
+                + f" - RhopOut({float(params['RhopOutMin']):g}-{float(params['RhopOutMax']):g})")
+        runlog.write_run_csv(dirout / "Run.csv", [
+            opts.runname or case_path.name, f"{run_code}-{APP_NAME}", date0, f"{case.np:,}", f"{sim_run:f}",
+            f"{sim_run / max(sim.time, 1e-300):f}", f"{total:f}", "0", "0", "0", f"{sim.nstep:,}", "",
+            f"{sim.time:f}", str(len(parts_rows)), f"{sum(sim.nout.values()):,}", f"{case.np:,}",
+            f"{state['maxcells']:,}", "CPU",
+            f"CellsFull - Pos-Double - numba(Threads:{numba.get_num_threads()})",
+            conf, f"{case.nb:,}", f"{case.nfixed:,}", f"{cfg.dp:f}", f"{cfg.h:f}", f"{sim.nout[2]:,}",
+            f"{sim.nout[3]:,}", f"{compile_s:f}"])
+    if aborted:
+        raise aborted
+    return 0
