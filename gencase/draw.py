@@ -6,6 +6,8 @@ matrix) follows spec §5.2-5.3.
 """
 from __future__ import annotations
 
+import copy
+import fnmatch
 import math
 from dataclasses import dataclass, field
 
@@ -24,7 +26,7 @@ NOT_SUPPORTED = {
     "setlinebegin", "drawlineto", "setpattern", "setmkbackfluid", "setmkbackbound", "clipboxes",
     "clipplanes", "redrawnear", "redrawnearbox", "redrawbox", "fillfigure", "fillprism",
     "setdpctes", "dpctessave", "dpctesload", "dpctesreset", "cellsout", "pointsmkout", "debugout",
-    "rotateadv", "setmknextauto", "newvarstr", "newvarstrcte", "setvarstr", "varssave", "varsload",
+    "rotateadv", "setmknextauto",
 }
 
 
@@ -88,6 +90,8 @@ class Program:
         self.lists: dict[str, etree._Element] = {}
         self.matrix_stack: list[np.ndarray] = []
         self.mk_stack: list[tuple[str, int]] = []
+        self.state_stack: list[DrawState] = []
+        self.vars_stack: list[tuple[dict, list]] = []
         self.recorded: list[ShapeRecord] = []
         self.objids: dict[etree._Element, int] = {}  # one ObjId per drawing command (all its layers)
         self.shapefiles: list[ShapeFile] = []
@@ -123,14 +127,15 @@ class Program:
         raise self.rd.error(el, f"element '{tag}' is invalid")
 
     # ------------------------------------------------------------------ variables and flow
-    def _assign(self, el: etree._Element, must_exist: bool) -> None:
-        for name, text in el.attrib.items():
+    def _assign(self, el: etree._Element, must_exist: bool, text: bool = False) -> None:
+        """Define/set one variable per attribute: an expression, or (``text``) a [expr]-interpolated text."""
+        for name, value in el.attrib.items():
             if name.startswith("_") or name in ("comment", "units_comment"):
                 continue
             if must_exist and name not in self.rd.vars.values:
                 raise self.rd.error(el, f"variable '{name}' is not defined")
             try:
-                v = self.rd.vars.evaluate(text)
+                v = self.rd.vars.interpolate(value) if text else self.rd.vars.evaluate(value)
             except Exception as e:
                 raise self.rd.error(el, f"attribute '{name}': {getattr(e, 'message', e)}") from None
             self.rd.vars.define(name, v)
@@ -143,12 +148,27 @@ class Program:
     def c_setvar(self, el):
         self._assign(el, True)
 
+    def c_newvarstr(self, el):
+        self._assign(el, False, text=True)
+
+    c_newvarstrcte = c_newvarstr
+
+    def c_setvarstr(self, el):
+        self._assign(el, True, text=True)
+
+    def c_varssave(self, el):
+        self.vars_stack.append((dict(self.rd.vars.values), list(self.rd.vars.user)))
+
+    def c_varsload(self, el):
+        if not self.vars_stack:
+            raise self.rd.error(el, "no variables saved by <varssave>")
+        self.rd.vars.values, self.rd.vars.user = self.vars_stack.pop()
+
     def c_exportvar(self, el):
         pats = [p.strip() for p in self.rd.text_value(el, "vars").split(",") if p.strip()]
         self.rd.vars.exported = (self.rd.vars.exported or []) + pats
 
     def c_delvar(self, el):
-        import fnmatch
         pats = [p.strip() for p in self.rd.text_value(el, "vars").split(",") if p.strip()]
         for name in list(self.rd.vars.user):
             if any(fnmatch.fnmatchcase(name, p) for p in pats):
@@ -249,9 +269,12 @@ class Program:
             raise self.rd.error(el, "free-draw mode (auto=\"true\") not supported yet")
 
     def c_statesave(self, el):
-        raise self.rd.error(el, "not supported yet")
+        self.state_stack.append(copy.deepcopy(self.st))
 
-    c_stateload = c_statesave
+    def c_stateload(self, el):
+        if not self.state_stack:
+            raise self.rd.error(el, "no drawing state saved by <statesave>")
+        self.st = self.state_stack.pop()
 
     # ------------------------------------------------------------------ transformations
     def _post(self, m: np.ndarray) -> None:

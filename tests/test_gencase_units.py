@@ -305,3 +305,18 @@ def test_extrude_and_polygon_equal_box(tmp_path):
     for body in (ext, poly, beach):
         got = block(make_case(tmp_path, fluid + body), "fixed", 0)
         np.testing.assert_allclose(got, ref, atol=1e-12)
+
+
+def test_lists_state_and_text_variables(tmp_path):
+    """runlist stamps a row (list ending with move), statesave/stateload, newvarstr with [expr]."""
+    body = ('<newvarstr label="n=[2+1]" /><printf text="[label]" />'
+            '<setmkfluid mk="0" /><drawpoint x="0" y="0" z="0" /><statesave /><setmkbound mk="0" />'
+            '<runlist name="row" times="3" /><stateload /><drawpoint x="0" y="0" z="1" />')
+    row = '<list name="row"><drawpoint x="0" y="0" z="0.5" /><move x="0.5" y="0" z="0" /></list>'
+    src = tmp_path / "L_Def.xml"
+    text = DEF.format(body=body, dp=0.1, xmin=-0.5, xmax=2.5, lb=1, lf=1)
+    src.write_text(text.replace("<commands><mainlist>", f"<commands>{row}<mainlist>"))
+    c = build_case(src, "L")
+    np.testing.assert_allclose(block(c, "fixed", 0), [[0, 0, 0.5], [0.5, 0, 0.5], [1.0, 0, 0.5]], atol=1e-12)
+    np.testing.assert_allclose(block(c, "fluid", 0), [[0, 0, 0], [0, 0, 1]], atol=1e-12)
+    assert c.program.printed == ["n=3"]
