@@ -183,25 +183,31 @@ def _measure_part(run: _Run, k: int, path: Path, blocks, tracker: Tracker | None
     mass = particle_mass(ptype[keep], head.massbound, head.massfluid)
     vol = (mass / rhop).astype(np.float32)
     vel = part.vel[keep]
-    src = {"vel.x": vel[:, 0], "vel.y": vel[:, 1], "vel.z": vel[:, 2], "rhop": rhop,
-           "press": pressure(rhop, head.b, head.rhop0, head.gamma), "mass": mass, "vol": vol}
+    # Only the particle values the asked variables need are interpolated.
+    needed = [s for s in _SOURCES if any(s == key or (s.startswith("vel.") and key.startswith("vel"))
+                                         for key in cfg.vars)]
+    src = {"vel.x": vel[:, 0], "vel.y": vel[:, 1], "vel.z": vel[:, 2], "rhop": rhop, "mass": mass,
+           "vol": vol}
+    if "press" in needed:
+        src["press"] = pressure(rhop, head.b, head.rhop0, head.gamma)
     points = _points_of_part(cfg, k, tracker, part, ptype, mk)
     pos = part.pos[keep]
     cells = build_cell_list(pos, run.kernel.dim, size=float(run.kernel.kernel_size))
-    values = np.stack([src[s] for s in _SOURCES], axis=1).astype(np.float32)
+    values = (np.stack([src[s] for s in needed], axis=1).astype(np.float32) if needed
+              else np.zeros((len(pos), 0), dtype=np.float32))
     kc, sums = kernel_sums(points, cells, pos, vol, values, run.kernel)
     kclimit = 0.5 if cfg.kclimit is None else cfg.kclimit
     res = shepard(kc, sums, kclimit, cfg.kcdummy, cfg.kcusedummy)
-    col = {s: res[:, i] for i, s in enumerate(_SOURCES)}
-    vel_i = np.stack([col["vel.x"], col["vel.y"], col["vel.z"]], axis=1)
-    out = {"vel": vel_i, "vel.m": np.sqrt((vel_i ** 2).sum(axis=1)), "kcorr": kc,
-           **{s: col[s] for s in _SOURCES}}
+    out = {s: res[:, i] for i, s in enumerate(needed)}
+    out["kcorr"] = kc
+    if "vel.x" in out:
+        out["vel"] = np.stack([out["vel.x"], out["vel.y"], out["vel.z"]], axis=1)
+        out["vel.m"] = np.sqrt((out["vel"] ** 2).sum(axis=1))
     for key in cfg.vars:
         run.csvs[key].add(part.cpart, part.time, out[key])
     if run.elev is not None:
-        kc_lines = [kernel_sums(points[line], cells, pos, vol, values[:, :0], run.kernel)[0]
-                    for line in run.lines]
-        run.elev.add(part.cpart, part.time, [points[line, 2] for line in run.lines], kc_lines)
+        run.elev.add(part.cpart, part.time, [points[line, 2] for line in run.lines],
+                     [kc[line] for line in run.lines])
     if cfg.savevtk is not None:
         arrays = {MVARS[key][0]: np.asarray(out[key], dtype=np.float32) for key in cfg.vars}
         vtkout.write_legacy(run.base.with_name(f"{cfg.savevtk.name}_{part.cpart:04d}.vtk"),
