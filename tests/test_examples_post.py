@@ -136,6 +136,8 @@ def test_cs_of_a_campbell_weynberg_force_is_campbell_weynberg(tmp_path):
     assert s["Fr"] == pytest.approx(5 / math.sqrt(9.81 * 0.2))
     # the moving average of a decreasing convex curve lies above it but below its start value
     assert 4.0 < s["peak_cs_smooth"] < cw["Cs"].iloc[0]
+    # the synthetic force starts at the contact itself (the first C&W row, vt/r = 0)
+    assert abs(s["first_force_ms_before_contact"]) < 1e-3
 
 
 def test_mean_deviation_of_a_scaled_force(tmp_path):

@@ -70,11 +70,15 @@ def cylinder_cs(run: str | Path, gauge: str = "Cylinder") -> tuple[pd.DataFrame,
 
 
 def cylinder_summary(df: pd.DataFrame, p: dict) -> dict:
-    """Peak C_S (raw and smoothed), its vt/r, and the mean deviation from Campbell & Weynberg."""
+    """Peak C_S (raw and smoothed), its vt/r, the mean deviation from Campbell & Weynberg, and how
+    long before the geometric contact the first non-zero force came (the columns of
+    shared/perf-reference.md)."""
     xs, ys = smoothing.moving_average(df["vt_r"], df["cs"], CS_SMOOTH_WIDTH)
     cw = casedata.read_ref("cylinder_cs_campbell_weynberg_1980")
     peak_raw, at_raw = slamming.peak(df["vt_r"], df["cs"], *CS_PEAK_WINDOW)
     peak_s, at_s = slamming.peak(xs, ys, *CS_PEAK_WINDOW)
+    loaded = df.loc[df["cs"] != 0, "time"]
+    early = (p["gap0"] / p["vEntry"] - loaded.iloc[0]) * 1000 if len(loaded) else math.nan
     return {
         "V_m_s": p["vEntry"], "Fr": slamming.froude(p["vEntry"], 2 * p["cylR"], abs(p["gravity_z"])),
         "dp_m": p["dp"], "tankL_m": p["tankL"], "depth_m": p["depth"], "coefh": p["coefH"],
@@ -83,6 +87,7 @@ def cylinder_summary(df: pd.DataFrame, p: dict) -> dict:
         "peak_cs_smooth": peak_s, "vt_r_at_peak_smooth": at_s,
         "mean_dev_cw": slamming.mean_relative_deviation(df["vt_r"], df["cs"], cw["vt_over_r"], cw["Cs"],
                                                         *CS_DEVIATION_WINDOW),
+        "first_force_ms_before_contact": early,
         "run": Path(p["run"]).name,
     }
 
