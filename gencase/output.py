@@ -25,7 +25,6 @@ from gencase import shapes
 from gencase.case import Case
 from gencase.motion import evaluate_tree, output_motion
 from gencase.particles import KINDS
-from gencase.shapes import box_corners
 from gencase.xmlread import children
 
 APP_NAME = "pydsph gencase v0.1.0 (GenCase v5.4.354.01 clone)"
@@ -262,33 +261,34 @@ def _polygons_polydata(polys: list[np.ndarray], cell_arrays: dict[str, tuple[np.
 def write_mkcells_vtk(case: Case, path: Path) -> None:
     """Simplified geometry: one rectangle (2-D) / box (3-D) per vertical run of nodes of one label."""
     lab, lat = case.program.labels, case.lat
-    polys, mks, types = [], [], []
-    kinds = {b.mk: KINDS.index(b.kind) for b in case.parts.blocks}
-    nz = lab.shape[2]
-    change = np.ones(lab.shape[:2] + (nz + 1,), bool)
+    nx, ny, nz = lab.shape
+    # run starts along z; position nz of every column is a sentinel that closes its last run
+    change = np.ones((nx, ny, nz + 1), bool)
     change[:, :, 1:nz] = lab[:, :, 1:] != lab[:, :, :-1]
-    h = lat.dp / 2
-    for ix, iy in zip(*np.nonzero(np.any(lab != 0, axis=2))):
-        starts = np.nonzero(change[ix, iy])[0]
-        for a, b in zip(starts[:-1], starts[1:]):
-            v = lab[ix, iy, a]
-            if v == 0:
-                continue
-            lo = lat.coords(np.array([ix, iy, a])) - h
-            hi = lat.coords(np.array([ix, iy, b - 1])) + h
-            mk = int(v) - 1 + case.mkboundfirst if v > 0 else -int(v) - 1 + case.mkfluidfirst
-            if lat.twod:
-                lo[1] = hi[1] = lat.origin[1]
-                faces = [box_corners(lo, hi)[shapes.BOX_QUADS[2]]]  # the x-z rectangle
-            else:
-                c = box_corners(lo, hi)
-                faces = [c[q] for q in shapes.BOX_QUADS]
-            polys += faces
-            mks += [mk] * len(faces)
-            types += [kinds[mk]] * len(faces)
-    _write_polydata(_polygons_polydata(polys, {"Mk": (np.array(mks, np.uint16), vtk.VTK_UNSIGNED_SHORT),
-                                               "Type": (np.array(types, np.uint8), vtk.VTK_UNSIGNED_CHAR)}),
-                    path)
+    flat = np.flatnonzero(change)
+    start, end = flat[:-1], flat[1:]
+    keep = start % (nz + 1) != nz
+    start, end = start[keep], end[keep]
+    ix, iy, iz0 = start // ((nz + 1) * ny), start // (nz + 1) % ny, start % (nz + 1)
+    iz1 = end % (nz + 1) - 1  # the next start is in the same column (at worst its sentinel)
+    v = lab[ix, iy, iz0]
+    sel = v != 0
+    ix, iy, iz0, iz1, v = ix[sel], iy[sel], iz0[sel], iz1[sel], v[sel]
+    lo = lat.coords(np.stack([ix, iy, iz0], axis=1)) - lat.dp / 2
+    hi = lat.coords(np.stack([ix, iy, iz1], axis=1)) + lat.dp / 2
+    if lat.twod:
+        lo[:, 1] = hi[:, 1] = lat.origin[1]
+    # corners (runs, 8, 3) with the index convention of shapes.box_corners
+    bits = np.array([[i >> 2 & 1, i >> 1 & 1, i & 1] for i in range(8)], bool)
+    corners = np.where(bits[None], hi[:, None, :], lo[:, None, :])
+    quads = [shapes.BOX_QUADS[2]] if lat.twod else list(shapes.BOX_QUADS)  # 2-D: the x-z rectangle
+    faces = corners[:, np.array(quads)].reshape(-1, 4, 3)
+    mk = np.where(v > 0, v - 1 + case.mkboundfirst, -v - 1 + case.mkfluidfirst)
+    kinds = {b.mk: KINDS.index(b.kind) for b in case.parts.blocks}
+    types = np.array([kinds[m] for m in np.unique(mk)], np.uint8)[np.searchsorted(np.unique(mk), mk)]
+    _write_polydata(_polygons_polydata(list(faces), {
+        "Mk": (np.repeat(mk, len(quads)).astype(np.uint16), vtk.VTK_UNSIGNED_SHORT),
+        "Type": (np.repeat(types, len(quads)), vtk.VTK_UNSIGNED_CHAR)}), path)
 
 
 def write_shape_vtk(case: Case, records, path: Path, snap: bool) -> None:
