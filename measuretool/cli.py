@@ -203,8 +203,8 @@ def _measure_part(run: _Run, k: int, path: Path, blocks, tracker: Tracker | None
     if "vel.x" in out:
         out["vel"] = np.stack([out["vel.x"], out["vel.y"], out["vel.z"]], axis=1)
         out["vel.m"] = np.sqrt((out["vel"] ** 2).sum(axis=1))
-    for key in cfg.vars:
-        run.csvs[key].add(part.cpart, part.time, out[key])
+    for key, csv in run.csvs.items():
+        csv.add(part.cpart, part.time, out[key])
     if run.elev is not None:
         run.elev.add(part.cpart, part.time, [points[line, 2] for line in run.lines],
                      [kc[line] for line in run.lines])
