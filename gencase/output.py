@@ -21,7 +21,6 @@ from dsph import parameters as prm
 from dsph.casexml import CaseXml, Constants, ParameterItem, ParticleBlock
 from dsph.errors import DsphError
 from dsph.files import CaseHeader, write_case_bi4
-from gencase import shapes
 from gencase.case import Case
 from gencase.motion import evaluate_tree, output_motion
 from gencase.particles import KINDS
@@ -258,8 +257,12 @@ def _polygons_polydata(polys: list[np.ndarray], cell_arrays: dict[str, tuple[np.
     return poly
 
 
-def write_mkcells_vtk(case: Case, path: Path) -> None:
-    """Simplified geometry: one rectangle (2-D) / box (3-D) per vertical run of nodes of one label."""
+def _mk_of_labels(case: Case, v: np.ndarray) -> np.ndarray:
+    return np.where(v > 0, v - 1 + case.mkboundfirst, -v - 1 + case.mkfluidfirst)
+
+
+def _mkcells_2d(case: Case) -> tuple[np.ndarray, np.ndarray]:
+    """2-D: one x-z rectangle per vertical run of nodes of one label (corners at node -/+ dp/2)."""
     lab, lat = case.program.labels, case.lat
     nx, ny, nz = lab.shape
     # run starts along z; position nz of every column is a sentinel that closes its last run
@@ -269,26 +272,51 @@ def write_mkcells_vtk(case: Case, path: Path) -> None:
     start, end = flat[:-1], flat[1:]
     keep = start % (nz + 1) != nz
     start, end = start[keep], end[keep]
-    ix, iy, iz0 = start // ((nz + 1) * ny), start // (nz + 1) % ny, start % (nz + 1)
+    ix, iz0 = start // ((nz + 1) * ny), start % (nz + 1)
     iz1 = end % (nz + 1) - 1  # the next start is in the same column (at worst its sentinel)
-    v = lab[ix, iy, iz0]
+    v = lab[ix, 0, iz0]
     sel = v != 0
-    ix, iy, iz0, iz1, v = ix[sel], iy[sel], iz0[sel], iz1[sel], v[sel]
-    lo = lat.coords(np.stack([ix, iy, iz0], axis=1)) - lat.dp / 2
-    hi = lat.coords(np.stack([ix, iy, iz1], axis=1)) + lat.dp / 2
-    if lat.twod:
-        lo[:, 1] = hi[:, 1] = lat.origin[1]
-    # corners (runs, 8, 3) with the index convention of shapes.box_corners
-    bits = np.array([[i >> 2 & 1, i >> 1 & 1, i & 1] for i in range(8)], bool)
-    corners = np.where(bits[None], hi[:, None, :], lo[:, None, :])
-    quads = [shapes.BOX_QUADS[2]] if lat.twod else list(shapes.BOX_QUADS)  # 2-D: the x-z rectangle
-    faces = corners[:, np.array(quads)].reshape(-1, 4, 3)
-    mk = np.where(v > 0, v - 1 + case.mkboundfirst, -v - 1 + case.mkfluidfirst)
+    x = lat.origin[0] + ix[sel] * lat.dp
+    z0, z1 = lat.origin[2] + iz0[sel] * lat.dp, lat.origin[2] + iz1[sel] * lat.dp
+    h, y = lat.dp / 2, np.full(len(x), lat.origin[1])
+    quads = np.stack([np.stack([x - h, y, z0 - h], 1), np.stack([x + h, y, z0 - h], 1),
+                      np.stack([x + h, y, z1 + h], 1), np.stack([x - h, y, z1 + h], 1)], axis=1)
+    return quads, _mk_of_labels(case, v[sel])
+
+
+def _mkcells_3d(case: Case) -> tuple[np.ndarray, np.ndarray]:
+    """3-D: the surfaces of every mk region (as GenCase): one unit square per cell face whose two
+    sides differ, written once for each non-void side."""
+    lab, lat = case.program.labels, case.lat
+    h = lat.dp / 2
+    quads, mks = [], []
+    for ax in range(3):
+        pad = [(0, 0)] * 3
+        pad[ax] = (1, 1)
+        p = np.pad(lab, pad)
+        lo = np.take(p, np.arange(p.shape[ax] - 1), axis=ax)   # cell k-1 (k = face index)
+        hi = np.take(p, np.arange(1, p.shape[ax]), axis=ax)    # cell k
+        for side in (lo, hi):
+            idx = np.argwhere((lo != hi) & (side != 0))
+            if not len(idx):
+                continue
+            centre = lat.coords(idx.astype(float))
+            centre[:, ax] -= h  # the face between node k-1 and node k
+            u, w = [np.eye(3)[a] * h for a in range(3) if a != ax]
+            quads.append(np.stack([centre - u - w, centre + u - w, centre + u + w, centre - u + w], 1))
+            mks.append(_mk_of_labels(case, side[tuple(idx.T)]))
+    if not quads:
+        return np.empty((0, 4, 3)), np.empty(0, np.int64)
+    return np.concatenate(quads), np.concatenate(mks)
+
+
+def write_mkcells_vtk(case: Case, path: Path) -> None:
+    """Simplified geometry per mk with cell data Mk (unsigned short) and Type (spec §10.2)."""
+    quads, mk = (_mkcells_2d if case.lat.twod else _mkcells_3d)(case)
     kinds = {b.mk: KINDS.index(b.kind) for b in case.parts.blocks}
-    types = np.array([kinds[m] for m in np.unique(mk)], np.uint8)[np.searchsorted(np.unique(mk), mk)]
-    _write_polydata(_polygons_polydata(list(faces), {
-        "Mk": (np.repeat(mk, len(quads)).astype(np.uint16), vtk.VTK_UNSIGNED_SHORT),
-        "Type": (np.repeat(types, len(quads)), vtk.VTK_UNSIGNED_CHAR)}), path)
+    types = np.array([kinds[int(m)] for m in mk], np.uint8)
+    _write_polydata(_polygons_polydata(list(quads), {"Mk": (mk.astype(np.uint16), vtk.VTK_UNSIGNED_SHORT),
+                                                     "Type": (types, vtk.VTK_UNSIGNED_CHAR)}), path)
 
 
 def write_shape_vtk(case: Case, records, path: Path, snap: bool) -> None:

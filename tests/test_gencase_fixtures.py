@@ -147,3 +147,34 @@ def test_shapeout_file_matches_fixture(case, generated):
     # the same vertex set (float32 in both files): every vertex has a partner within 1e-6 m
     dist = np.linalg.norm(pg[:, None, :] - pr[None, :, :], axis=2)
     assert dist.min(axis=1).max() < 1e-6 and dist.min(axis=0).max() < 1e-6
+
+
+@pytest.mark.parametrize("case", ["cylinder_entry_2d", "dambreak_2d", "floatingbox_3d"])
+def test_mkcells_cover_what_gencase_covers(case, generated):
+    """Case_MkCells.vtk: the same area per (Mk, Type) as GenCase's (2-D: cell rectangles; 3-D: the
+    surfaces of each mk region); GenCase merges them into fewer polygons."""
+    vtk = pytest.importorskip("vtk")
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    def areas(path):
+        r = vtk.vtkPolyDataReader()
+        r.SetFileName(str(path))
+        r.ReadAllScalarsOn()
+        r.Update()
+        p = r.GetOutput()
+        pts = vtk_to_numpy(p.GetPoints().GetData()).astype(float)
+        mk = vtk_to_numpy(p.GetCellData().GetArray("Mk"))
+        ty = vtk_to_numpy(p.GetCellData().GetArray("Type"))
+        out: dict = {}
+        for i in range(p.GetNumberOfCells()):
+            c = p.GetCell(i)
+            ext = np.ptp(pts[[c.GetPointId(k) for k in range(c.GetNumberOfPoints())]], axis=0)
+            key = (int(mk[i]), int(ty[i]))
+            out[key] = out.get(key, 0.0) + float(np.prod(ext[ext > 1e-9]))
+        return out
+
+    ref = areas(FIXTURES / "gencase" / case / "Case_MkCells.vtk")
+    got = areas(generated[case] / "Case_MkCells.vtk")
+    assert sorted(got) == sorted(ref)
+    for key in ref:
+        assert got[key] == pytest.approx(ref[key], rel=1e-6), key
