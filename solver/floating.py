@@ -112,11 +112,41 @@ def body_sums(pos, ace, ridp, first, count, center):
     return out
 
 
-@njit(cache=True, parallel=True)
-def update_particles(pos, vel, ridp, body_of, tau, fvel, fomega, center):
-    """Move the floating particles and give them the rigid velocity (FtPartsUpdate).
+@njit(cache=True)
+def _update_one(j, pos, vel, ridp, body_of, tau, fvel, fomega, center):
+    """``r' = r + tau v`` (double) and ``v' = V + Omega x float32(r' - c)`` (float32) for one particle."""
+    p = ridp[j]
+    k = body_of[j]
+    for a in range(3):
+        pos[p, a] = pos[p, a] + tau * np.float64(vel[p, a])
+    dx = np.float32(pos[p, 0] - center[k, 0])
+    dy = np.float32(pos[p, 1] - center[k, 1])
+    dz = np.float32(pos[p, 2] - center[k, 2])
+    vel[p, 0] = fvel[k, 0] + (fomega[k, 1] * dz - fomega[k, 2] * dy)
+    vel[p, 1] = fvel[k, 1] + (fomega[k, 2] * dx - fomega[k, 0] * dz)
+    vel[p, 2] = fvel[k, 2] + (fomega[k, 0] * dy - fomega[k, 1] * dx)
 
-    ``r' = r + tau v`` (double), ``v' = V + Omega x float32(r' - c)`` (float32), in place.
+
+@njit(cache=True)
+def _update_serial(pos, vel, ridp, body_of, tau, fvel, fomega, center):
+    for j in range(ridp.shape[0]):
+        _update_one(j, pos, vel, ridp, body_of, tau, fvel, fomega, center)
+
+
+@njit(cache=True, parallel=True)
+def _update_parallel(pos, vel, ridp, body_of, tau, fvel, fomega, center):
+    for j in prange(ridp.shape[0]):
+        _update_one(j, pos, vel, ridp, body_of, tau, fvel, fomega, center)
+
+
+#: Below this many floating particles the update runs on one thread: starting the thread team
+#: costs more than the work (each particle is independent, so results are the same either way).
+PARALLEL_MIN = 20000
+
+
+def update_particles(pos: np.ndarray, vel: np.ndarray, ridp: np.ndarray, body_of: np.ndarray, tau: float,
+                     fvel: np.ndarray, fomega: np.ndarray, center: np.ndarray) -> None:
+    """Move the floating particles and give them the rigid velocity (FtPartsUpdate), in place.
 
     Parameters
     ----------
@@ -126,17 +156,8 @@ def update_particles(pos, vel, ridp, body_of, tau, fvel, fomega, center):
     tau : step of this update.
     fvel, fomega : (nbody, 3) float32 new body velocities; center : (nbody, 3) float64 new centres.
     """
-    for j in prange(ridp.shape[0]):
-        p = ridp[j]
-        k = body_of[j]
-        for a in range(3):
-            pos[p, a] = pos[p, a] + tau * np.float64(vel[p, a])
-        dx = np.float32(pos[p, 0] - center[k, 0])
-        dy = np.float32(pos[p, 1] - center[k, 1])
-        dz = np.float32(pos[p, 2] - center[k, 2])
-        vel[p, 0] = fvel[k, 0] + (fomega[k, 1] * dz - fomega[k, 2] * dy)
-        vel[p, 1] = fvel[k, 1] + (fomega[k, 2] * dx - fomega[k, 0] * dz)
-        vel[p, 2] = fvel[k, 2] + (fomega[k, 0] * dy - fomega[k, 1] * dx)
+    kernel = _update_parallel if len(ridp) >= PARALLEL_MIN else _update_serial
+    kernel(pos, vel, ridp, body_of, tau, fvel, fomega, center)
 
 
 # ----------------------------------------------------------------------------------------------

@@ -158,3 +158,48 @@ def test_imposed_velocity_table_and_ftpause():
     t = symplectic(fs, pos, vel, push, 1e-3, 495, t0=0.005)         # to 0.5 s
     assert fs.fvel[0, 2] == pytest.approx(-1 - 2 * (t - 1e-3), rel=1e-6)   # table at the step start
     assert fs.fvel[0, 0] == pytest.approx(2.0 * (t - 0.01), rel=1e-5)  # x free after FtPause
+
+
+def test_from_case_reads_dof_tables_and_ftpause(fixtures_dir, tmp_path):
+    from dsph.casexml import read_casexml
+
+    src = fixtures_dir / "gencase" / "cylinder_fall_2d" / "Case.xml"
+    tree = etree.parse(str(src), etree.XMLParser(resolve_entities=False, no_network=True))
+    fl = tree.find("execution/particles/floating")
+    etree.SubElement(fl, "translationDOF", x="0", y="1", z="1")
+    lv = etree.SubElement(fl, "linearvel")
+    etree.SubElement(lv, "vel", time="0", x="none", y="0", z="-2")
+    (tmp_path / "force.csv").write_text("# t fx fy fz\n0 0 0 0\n1 10 0 0\n")
+    etree.SubElement(fl, "linearforce", file="force.csv")
+    tree.find("execution/parameters/parameter[@key='FtPause']").set("value", "0.25")
+    tree.write(str(tmp_path / "Case.xml"))
+    fs = FloatingSystem.from_case(read_casexml(tmp_path / "Case.xml"))
+    assert fs.ftpause == pytest.approx(0.25) and fs.mass[0] == 4.85 and fs.massp[0] == 0.1
+    np.testing.assert_array_equal(fs.lin_dof[0], [False, False, True])     # x locked, y by 2-D
+    np.testing.assert_array_equal(fs.center[0], [0.5, 0, 0.45])
+    b = fs.bodies[0]
+    assert np.isnan(b.tables["linearvel"].at(0.5)[0]) and b.tables["linearvel"].at(0.5)[2] == -2
+    np.testing.assert_allclose(b.tables["linearforce"].at(0.5), [5, 0, 0])
+    np.testing.assert_allclose(b.inertia[1, 1], 0.00746)
+
+
+def test_parallel_and_serial_particle_updates_agree():
+    from solver.floating import PARALLEL_MIN, _update_parallel, _update_serial
+
+    rng = np.random.default_rng(3)
+    n = PARALLEL_MIN + 17
+    pos = rng.uniform(-1, 1, (n, 3))
+    vel = rng.uniform(-1, 1, (n, 3)).astype(np.float32)
+    ridp = rng.permutation(n)
+    body_of = (np.arange(n) >= n // 2).astype(np.int64)
+    args = (ridp, body_of, 1e-3, np.float32([[1, 0, 2], [0, 0, -1]]), np.float32([[0, 3, 0], [1, 2, 3]]),
+            np.array([[0.1, 0, 0.2], [-0.3, 0.1, 0.0]]))
+    p1, v1, p2, v2 = pos.copy(), vel.copy(), pos.copy(), vel.copy()
+    _update_serial(p1, v1, *args)
+    _update_parallel(p2, v2, *args)
+    np.testing.assert_array_equal(p1, p2)
+    np.testing.assert_array_equal(v1, v2)
+    # and the rigid velocity V + Omega x (r' - c) holds for a particle of body 1
+    j = n - 1
+    p = ridp[j]
+    np.testing.assert_allclose(v1[p], args[3][1] + np.cross(args[4][1], p1[p] - args[5][1]), rtol=1e-5)
