@@ -74,7 +74,8 @@ def parse_args(argv: list[str]) -> Config:
     for opt in reader:
         if cfg.source.parse(opt, reader):
             if opt.name == "filexml":
-                print("WARNING: -filexml option is ignored by current PartVTK tool")
+                # PartVTK 5.4 ignores it; pydsph reads Mk blocks from it when Part_Head.ibi4 is missing.
+                print("WARNING: -filexml is used only when the data folder has no Part_Head.ibi4")
         elif opt.name in _OUTPUTS:
             cfg.outputs.append(Output(opt.name, _base(reader.path(opt))))
         elif opt.name.startswith("only") or opt.name == "vars":
