@@ -40,7 +40,7 @@ class Lattice:
         twod = bool(pmin[1] == pmax[1])
         origin = np.array(pmin, dtype=np.float64)
         if pref is not None:
-            for a in range(3):
+            for a in (0, 2) if twod else range(3):  # the 2-D plane stays at pointmin.y
                 k = (pmin[a] - pref[a]) / dp
                 # a pointmin that is a whole number of dp from pointref stays where it is
                 k = round(k) if abs(k - round(k)) < 1e-9 * max(1.0, abs(k)) else math.floor(k)

@@ -116,6 +116,11 @@ def test_pointref_moves_pointmin_onto_its_lattice():
     assert lat.twod and lat.n[1] == 1
 
 
+def test_2d_plane_not_moved_by_pointref():
+    lat = Lattice.build(0.01, np.array([0.0, 0.055, 0.0]), np.array([1.0, 0.055, 1.0]), np.zeros(3))
+    assert lat.origin[1] == 0.055 and lat.twod
+
+
 def test_solid_box_full_includes_limits(tmp_path):
     body = ('<setmkfluid mk="0" /><drawbox><boxfill>solid</boxfill><point x="0" y="-1" z="0" />'
             '<size x="1" y="2" z="2" /></drawbox>')
