@@ -74,3 +74,15 @@ def test_gaugecsv_mode(tmp_path):
     vals = np.array([[float(x) for x in ln.split(";")] for ln in lines[1:]])
     np.testing.assert_allclose(vals[:, 5], [0, 9236.26 / 2500, 8408.18 / 2500], rtol=1e-5)
     np.testing.assert_allclose(vals[:, 6], [-0.5, 0.0, 0.5], atol=1e-6)
+
+
+def test_results_do_not_depend_on_thread_count(tmp_path):
+    import numba
+    data = str(SOLVER / "dambreak_2d" / "data")
+    try:
+        for n in (1, 2):
+            argv = ["-dirdata", data, "-onlymk:10", f"-threads:{n}", "-savecsv", str(tmp_path / f"F{n}")]
+            assert main(argv) == 0
+    finally:
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    assert (tmp_path / "F1.csv").read_bytes() == (tmp_path / "F2.csv").read_bytes()

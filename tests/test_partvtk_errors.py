@@ -63,3 +63,16 @@ def test_truncated_part_stops_there(tmp_path, capsys):
     line = _one_line(err)
     assert "Part_0002.bi4" in line and "truncated" in line
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["B_0000.csv", "B_0001.csv"]
+
+
+def test_corrupt_part_header(tmp_path, capsys):
+    data = tmp_path / "data"
+    shutil.copytree(DATA, data)
+    bad = data / "Part_0000.bi4"
+    bad.chmod(0o644)
+    raw = bytearray(bad.read_bytes())
+    raw[0:9] = b"#NotJBD  "
+    bad.write_bytes(bytes(raw))
+    rc, err = _run(capsys, ["-dirdata", data, "-savevtk", tmp_path / "o" / "A"])
+    assert rc == 1 and "Part_0000.bi4" in _one_line(err)
+    assert not list((tmp_path / "o").glob("*.vtk"))
