@@ -30,7 +30,7 @@ How the solver's main loop uses it (``fs = FloatingSystem.from_case(case)``):
 
 * ``ridp``: int array, one entry per floating particle in id order,
   ``ridp[id - fs.first_id] = index of that particle in the solver's arrays`` (rebuilt after every
-  cell division: the solver's ``RidpMot``).
+  cell division: the solver's ``RidpMot``; ``floating_ridp(idp, fs.first_id, fs.nfloat)``).
 * Verlet, after ``ComputeVerlet(dt)``:
   ``fs.run(t, dt, pos, vel, ace, ridp, predictor=False, save_step=...)``.
 * Symplectic predictor, after ``ComputeSymplecticPre(dt)``:
@@ -158,6 +158,22 @@ def update_particles(pos: np.ndarray, vel: np.ndarray, ridp: np.ndarray, body_of
     """
     kernel = _update_parallel if len(ridp) >= PARALLEL_MIN else _update_serial
     kernel(pos, vel, ridp, body_of, tau, fvel, fomega, center)
+
+
+def floating_ridp(idp: np.ndarray, first_id: int, nfloat: int) -> np.ndarray:
+    """``ridp[id - first_id] = index`` of every floating particle in the solver's arrays.
+
+    Parameters
+    ----------
+    idp : (n,) particle ids in array order (after a cell division).
+    first_id, nfloat : first floating id (``FloatingSystem.first_id``) and floating count.
+    """
+    sel = np.nonzero((idp >= first_id) & (idp < first_id + nfloat))[0]
+    if len(sel) != nfloat:
+        raise DsphError(f"{nfloat - len(sel)} floating particles are missing from the arrays")
+    ridp = np.empty(nfloat, dtype=np.int64)
+    ridp[idp[sel] - first_id] = sel
+    return ridp
 
 
 # ----------------------------------------------------------------------------------------------
@@ -294,6 +310,7 @@ class FloatingSystem:
                 raise DsphError(f"floating mk={b.mk}: massbody must be > 0", file)
             if abs(np.linalg.det(b.inertia)) == 0:
                 raise DsphError(f"floating mk={b.mk}: the inertia tensor is singular", file)
+        self.nfloat = int(self.count.sum())
         self.body_of = np.repeat(np.arange(nb), self.count)
         self.mass = np.array([b.mass for b in bodies])
         self.massp = np.array([b.massp for b in bodies])

@@ -203,3 +203,14 @@ def test_parallel_and_serial_particle_updates_agree():
     j = n - 1
     p = ridp[j]
     np.testing.assert_allclose(v1[p], args[3][1] + np.cross(args[4][1], p1[p] - args[5][1]), rtol=1e-5)
+
+
+def test_floating_ridp_maps_ids_to_array_slots():
+    from dsph.errors import DsphError
+    from solver.floating import floating_ridp
+
+    idp = np.array([5, 103, 0, 101, 7, 100, 102, 9])        # floating ids 100..103, shuffled
+    ridp = floating_ridp(idp, 100, 4)
+    np.testing.assert_array_equal(idp[ridp], [100, 101, 102, 103])
+    with pytest.raises(DsphError, match="1 floating particles are missing"):
+        floating_ridp(idp[idp != 102], 100, 4)
