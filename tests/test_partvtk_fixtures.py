@@ -102,3 +102,12 @@ def test_saveascii_and_component_vars(tmp_path):
     np.testing.assert_array_equal(comp[:, 3], real[:, 4])
     speed = np.sqrt((real[:, 4:7].astype(np.float32) ** 2).sum(axis=1, dtype=np.float32))
     np.testing.assert_allclose(comp[:, 4], speed, rtol=1e-6, atol=1e-7)
+
+
+def test_savestatscsv_alone_equals_the_stats_of_savecsv(tmp_path):
+    case = "cylinder_entry_2d"
+    argv = ["-dirdata", str(SOLVER / case / "data"), "-savestatscsv", str(tmp_path / "S"), "-onlymk:20",
+            "-vars:+mk,+mass"]
+    assert main(argv) == 0
+    assert [p.name for p in tmp_path.iterdir()] == ["S.csv"]
+    assert _lf(tmp_path / "S.csv") == _lf(TOOLS / case / "PartCylinder_stats.csv")
