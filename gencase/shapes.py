@@ -4,8 +4,10 @@ A shape answers two questions for an array of node positions: is the node inside
 how far is it from each face. ``setdrawmode`` then selects (checked against the real GenCase
 output of the fixtures):
 
-* ``full``  = inside, or within dp/2 of an unmasked face (a disc of radius R gives every node with
-  r <= R + dp/2; the 30-degree wedge prism gives the 211 nodes of the fixture);
+* ``full``  = inside, or near an unmasked face: within dp/2 of a planar face (the 30-degree wedge
+  prism gives the 211 nodes of the fixture), within 0.6 dp of a cylinder's tube (a disc of radius R
+  then holds the nodes with r <= R + 0.6 dp: 97, 349 nodes for R/dp = 5, 10 in the fixtures, 1605 and
+  5177 for R/dp = 22, 40 in the spec's real runs, whose face-only count 296 it also gives);
 * ``solid`` = inside only; ``face`` = within dp/2 of an unmasked face; ``wire`` = within dp/2 of an
   edge.
 
@@ -78,6 +80,10 @@ class Shape:
 
     def face_distance(self, p: np.ndarray, face: int) -> np.ndarray:
         raise NotImplementedError
+
+    def face_halfwidth(self, face: int) -> float:
+        """Half thickness of the node band of ``face``, in units of dp."""
+        return 0.5
 
     def edge_distance(self, p: np.ndarray) -> np.ndarray:
         raise NotImplementedError
@@ -178,6 +184,10 @@ class Cylinder(Shape):
     def face_ids(self):
         return [1, 2, 3]
 
+    def face_halfwidth(self, face):
+        # the tube band of GenCase is +-0.6 dp (module docstring); covers as planar faces
+        return 0.6 if face == 3 else 0.5
+
     def face_distance(self, p, face):
         t, r = self._tr(p)
         if face == 3:
@@ -244,7 +254,7 @@ class Ellipsoid(Shape):
 
 def select_nodes(lat: Lattice, shape: Shape, mode: str, hidden: set[int]) -> np.ndarray:
     """Indices (M, 3) of the nodes ``shape`` covers in draw ``mode`` with faces ``hidden`` masked."""
-    half = 0.5 * lat.dp * (1.0 + _TOL)
+    tol = 1.0 + _TOL
     lo, hi = shape.bbox()
     ilo, ihi = lat.index_box(lo - lat.dp, hi + lat.dp)
     idx = lat.block(ilo, ihi)
@@ -252,7 +262,7 @@ def select_nodes(lat: Lattice, shape: Shape, mode: str, hidden: set[int]) -> np.
         return idx
     p = lat.coords(idx)
     if mode == "wire":
-        sel = shape.edge_distance(p) <= half
+        sel = shape.edge_distance(p) <= 0.5 * lat.dp * tol
     else:
         sel = np.zeros(len(p), bool)
         if mode in ("full", "solid"):
@@ -260,7 +270,7 @@ def select_nodes(lat: Lattice, shape: Shape, mode: str, hidden: set[int]) -> np.
         if mode in ("full", "face"):
             for f in shape.face_ids():
                 if f not in hidden:
-                    sel |= shape.face_distance(p, f) <= half
+                    sel |= shape.face_distance(p, f) <= shape.face_halfwidth(f) * lat.dp * tol
     return idx[sel]
 
 
