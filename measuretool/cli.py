@@ -144,7 +144,6 @@ class _Run:
     cfg: Config
     kernel: KernelConstants
     base: Path
-    points0: np.ndarray
     lines: list[np.ndarray]
     csvs: dict[str, MeasureCsv] = field(default_factory=dict)
     elev: hv.HvarsCsv | None = None
@@ -241,7 +240,7 @@ def run(cfg: Config) -> None:
     pointset = (cfg.points if cfg.points is not None
                 else PointSet(cfg.pointspos[0], [(0, cfg.pointspos.shape[1])]))
     base = cfg.savecsv if cfg.savecsv is not None else cfg.savevtk
-    r = _Run(cfg, kernel, base, pointset.pos, _lines(pointset) if cfg.elevation else [])
+    r = _Run(cfg, kernel, base, _lines(pointset) if cfg.elevation else [])
     if cfg.createdirs:
         base.parent.mkdir(parents=True, exist_ok=True)
     if cfg.savecsv is not None:
