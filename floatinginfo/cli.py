@@ -88,10 +88,13 @@ def build_tables(opts: Options) -> dict[Path, Table]:
         if not mpath.is_file():
             raise DsphError("PartMotionRef file not found (needed for roll/pitch/yaw)", mpath)
         motion = read_motion_ref(mpath)
-        by_cpart = {p.cpart: p.posref for p in motion.parts}
-        missing = [int(c) for c in cparts if int(c) not in by_cpart]
+        # records are matched by step number (the same in both files, main or extra output)
+        by_step = {p.step: p.posref for p in motion.parts}
+        steps = [p.step for p in recs]
+        missing = [s for s in steps if s not in by_step]
         if missing:
-            raise DsphError(f"no reference positions for PART {missing[0]}", mpath)
+            raise DsphError(f"no reference positions for step {missing[0]}", mpath)
+        posref = [by_step[s] for s in steps]
     tables = {}
     for k in sel:
         t = Table()
@@ -101,7 +104,7 @@ def build_tables(opts: Options) -> dict[Path, Table]:
         t.add_vector("fomega", "rad/s", F_SHORT, series["fomega"][:, k])
         t.add_vector("center", "m", F_LONG, series["center"][:, k])
         if motion is not None:
-            _motion_columns(t, motion, fi.head.mkbound[k], by_cpart, cparts, series["center"][:, k],
+            _motion_columns(t, motion, fi.head.mkbound[k], posref, series["center"][:, k],
                             center0[k], head.data2d, mpath)
         for name, unit, arr in VECTOR_GROUPS:
             t.add_vector(name, unit, F_SHORT, series[arr][:, k])
@@ -111,18 +114,18 @@ def build_tables(opts: Options) -> dict[Path, Table]:
     return tables
 
 
-def _motion_columns(t: Table, motion, mkbound: int, by_cpart: dict, cparts, center, center0,
+def _motion_columns(t: Table, motion, mkbound: int, posref: list, center, center0,
                     data2d: bool, mpath: Path) -> None:
     """surge/sway/heave (centre minus its first value) and roll/pitch/yaw [deg]."""
     mh = motion.head
     idx = np.nonzero(mh.mkbound == mkbound)[0]
     if not len(idx):
-        raise DsphError(f"no reference particles for mkbound {mkbound}", mpath)
+        raise DsphError(f"the floating body mkbound={mkbound} has no reference particles in this file", mpath)
     m = int(idx[0])
     start, n = 3 * m, int(mh.nid[m])        # three reference slots per body (spec §2.7)
-    ref0 = motion.parts[0].posref[start:start + n]
-    ang = np.array([body_angles(center0, ref0, center[i], by_cpart[int(c)][start:start + n], data2d)
-                    for i, c in enumerate(cparts)])
+    ref0 = mh.ps[start:start + n]                # reference positions at the start of the run
+    ang = np.array([body_angles(center0, ref0, center[i], pr[start:start + n], data2d)
+                    for i, pr in enumerate(posref)])
     disp = center - center0
     axes = ((0, "surge"), (2, "heave")) if data2d else ((0, "surge"), (1, "sway"), (2, "heave"))
     rots = ((1, "pitch"),) if data2d else ((0, "roll"), (1, "pitch"), (2, "yaw"))
