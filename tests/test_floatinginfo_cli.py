@@ -110,3 +110,43 @@ def test_bad_input_one_line_no_csv(fixtures_dir, data, tmp_path, capsys, make_ar
     assert err.count("\n") == 1 and err.startswith("floatinginfo: ") and "Traceback" not in err
     assert where in err and what in err, err
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.fixture()
+def run_copy(fixtures_dir, tmp_path):
+    """A run folder like DualSPHysics leaves it: out/Case.xml next to out/data."""
+    import shutil
+
+    out = tmp_path / "out"
+    shutil.copytree(fixtures_dir / "solver" / CASE / "data", out / "data")
+    shutil.copy(fixtures_dir / "gencase" / CASE / "Case.xml", out / "Case.xml")
+    return out
+
+
+def test_case_xml_found_beside_data_and_checked(run_copy, capsys):
+    xml = run_copy / "Case.xml"
+    xml.write_text(xml.read_text().replace('<massbody value="4.85"', '<massbody value="5.85"'))
+    assert main(["-dirdata", str(run_copy / "data"), "-savedata", str(run_copy / "F")]) == 1
+    err = capsys.readouterr().err
+    assert "does not belong to this case" in err and str(xml) in err
+    assert not (run_copy / "F_mk60.csv").exists()
+
+
+@pytest.mark.parametrize("missing, args, what", [
+    ("PartMotionRef.ibi4", [], "PartMotionRef file not found"),
+    ("Part_Head.ibi4", [], "Part_Head.ibi4 not found"),
+    ("Part_0003.bi4", ["-savemotion:0", "-penetration"], "PART file needed by -penetration is missing"),
+])
+def test_missing_companion_files(run_copy, capsys, missing, args, what):
+    (run_copy / "data" / missing).unlink()
+    assert main(["-dirdata", str(run_copy / "data"), *args, "-savedata", str(run_copy / "F")]) == 1
+    err = capsys.readouterr().err
+    assert what in err and missing in err and err.count("\n") == 1
+    assert not (run_copy / "F_mk60.csv").exists()
+
+
+def test_no_motion_needs_only_partfloatinfo(run_copy, fixtures_dir):
+    for name in ("PartMotionRef.ibi4", "Part_Head.ibi4"):
+        (run_copy / "data" / name).unlink()
+    assert main(["-dirdata", str(run_copy / "data"), "-savemotion:0", "-savedata", str(run_copy / "F")]) == 0
+    assert (run_copy / "F_mk60.csv").read_text() == real_text(fixtures_dir, "FloatingNoMotion_mk60.csv")
