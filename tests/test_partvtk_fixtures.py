@@ -12,6 +12,7 @@ from vtk.util.numpy_support import vtk_to_numpy
 
 from conftest import FIXTURES
 from partvtk.cli import main
+from partvtk.vtkout import read_polydata as vtkout_read
 
 SOLVER = FIXTURES / "solver"
 TOOLS = FIXTURES / "tools"
@@ -111,3 +112,18 @@ def test_savestatscsv_alone_equals_the_stats_of_savecsv(tmp_path):
     assert main(argv) == 0
     assert [p.name for p in tmp_path.iterdir()] == ["S.csv"]
     assert _lf(tmp_path / "S.csv") == _lf(TOOLS / case / "PartCylinder_stats.csv")
+
+
+def test_3d_case_bi4_with_filexml(tmp_path):
+    """3-D GenCase Case.bi4 (double Posd), Mk blocks from -filexml (no Part_Head beside it):
+    the same particles, types and mk as GenCase's own Case_All.vtk."""
+    g = FIXTURES / "gencase" / "floatingbox_3d"
+    assert main(["-filedata", str(g / "Case.bi4"), "-filexml", str(g / "Case.xml"),
+                 "-savevtk", str(tmp_path / "All"), "-vars:+mk"]) == 0
+    ours, real = (vtkout_read(p) for p in (tmp_path / "All_0000.vtk", g / "Case_All.vtk"))
+    np.testing.assert_allclose(vtk_to_numpy(ours.GetPoints().GetData()),
+                               vtk_to_numpy(real.GetPoints().GetData()), rtol=0, atol=1e-7)
+    a, b = _arrays(ours), _arrays(real)
+    for k in ("Idp", "Vel", "Rhop", "Type", "Mk"):
+        np.testing.assert_array_equal(a[k].astype(np.float64), b[k].astype(np.float64), err_msg=k)
+    assert set(np.unique(a["Type"])) == {0, 2, 3}
