@@ -4,10 +4,12 @@ A shape answers two questions for an array of node positions: is the node inside
 how far is it from each face. ``setdrawmode`` then selects (checked against the real GenCase
 output of the fixtures):
 
-* ``full``  = inside, or near an unmasked face: within dp/2 of a planar face (the 30-degree wedge
-  prism gives the 211 nodes of the fixture), within 0.6 dp of a cylinder's tube (a disc of radius R
-  then holds the nodes with r <= R + 0.6 dp: 97, 349 nodes for R/dp = 5, 10 in the fixtures, 1605 and
-  5177 for R/dp = 22, 40 in the spec's real runs, whose face-only count 296 it also gives);
+* ``full``  = inside, or near an unmasked face. Near = within 0.6 dp of a cylinder's tube (a disc of
+  radius R then holds the nodes with r <= R + 0.6 dp: 97 and 349 nodes for R/dp = 5, 10 in the
+  fixtures, 1605 and 5177 for R/dp = 22, 40 in the spec's real runs, whose face-only count 296 it
+  also gives); within 0.6 dp * max_i |n_i| of a planar face of normal n, i.e. 0.6 dp measured along
+  the lattice axis closest to the normal (the 30-degree wedge: 211 nodes in the fixture, 2925 in the
+  spec's full-size real run); within dp/2 of a line or point;
 * ``solid`` = inside only; ``face`` = within dp/2 of an unmasked face; ``wire`` = within dp/2 of an
   edge.
 
@@ -123,6 +125,14 @@ class Mesh(Shape):
         if len(f) == 2:
             return _segment_distance(p, f[0], f[1])
         return np.min([_triangle_distance(p, *t) for t in _fan(f)], axis=0)
+
+    def face_halfwidth(self, face):
+        f = self.faces[face - 1]
+        if len(f) < 3:
+            return 0.5
+        n = np.cross(f[1] - f[0], f[2] - f[0])
+        norm = np.linalg.norm(n)
+        return 0.5 if norm == 0 else 0.6 * float(np.abs(n).max() / norm)
 
     def edge_distance(self, p):
         d = [_segment_distance(p, f[k], f[(k + 1) % len(f)]) for f in self.faces for k in range(len(f))]

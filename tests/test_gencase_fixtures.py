@@ -182,9 +182,7 @@ def test_mkcells_cover_what_gencase_covers(case, generated):
 
 SPEC12 = [  # gencase-xml.md §12: real GenCase v5.4 runs of the full-size study cases (dp 0.0025)
     ("CaseCylinderEntry2D", {"fixed": 4815, "moving": 5177, "fluid": 159800}),
-    pytest.param("CaseWedgeEntry2D", {"fixed": 4815, "moving": 2925, "fluid": 159800},
-                 marks=pytest.mark.xfail(strict=True, reason="planar faces: the dp/2 band gives 2921 wedge "
-                                         "nodes (GenCase 2925) while matching the 211 of the fixture")),
+    ("CaseWedgeEntry2D", {"fixed": 4815, "moving": 2925, "fluid": 159800}),
     ("CaseCylinderFall2D", {"fixed": 5295, "floating": 1605, "fluid": 159800}),
 ]
 
