@@ -281,3 +281,17 @@ def test_dambreak_post_on_real_gauges(tmp_path):
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert is_png(run / "damtip.png") and (run / "damtip.csv").is_file()
+
+
+def test_without_gauge_file_the_computeforces_csv_is_used(tmp_path):
+    # the fixture run: cylinder r 0.1, bottom 0.05 m above the water, 5 m/s (fixtures/README.md)
+    run = tmp_path / "cf"
+    write_case_xml(run, {"vEntry": 5.0, "cylR": 0.1, "gap0": 0.05, "tankL": 1.0, "depth": 0.3})
+    (run / "csv").mkdir()
+    (run / "csv" / "ForceCylinder.csv").write_bytes(
+        (FIXTURES / "tools" / "cylinder_entry_2d" / "ForceCylinder.csv").read_bytes())
+    df, p = analysis.cylinder_cs(run)
+    assert p["force_source"].startswith("ComputeForces")
+    assert df["cs"].iloc[1] == pytest.approx(9.236261672140e03 / (1000 * 25 * 0.1))
+    assert df["vt_r"].iloc[1] == pytest.approx((5 * 0.010003 - 0.05) / 0.1)
+    assert is_png(plots.cs_single((df, p, "fixture"), tmp_path / "cf.png"))

@@ -53,19 +53,32 @@ def label(p: dict, keys: tuple[str, ...]) -> str:
     return ", ".join(parts)
 
 
-def cylinder_cs(run: str | Path, gauge: str = "Cylinder") -> tuple[pd.DataFrame, dict]:
-    """C_S against vt/r from the in-run force gauge of a forced cylinder entry (2-D or 3-D).
+def body_force(run: str | Path, name: str) -> tuple[np.ndarray, np.ndarray, str]:
+    """Time and vertical fluid force on a forced body: the in-run gauge ``GaugesForce_<name>.csv``
+    (every step), or, where the solver wrote no gauge file, ComputeForces' ``csv/Force<name>.csv``
+    (one value per PART). Returns time, F_z and the name of the source used."""
+    run = Path(run)
+    gauge = run / f"GaugesForce_{name}.csv"
+    if gauge.exists():
+        g = casedata.read_gauge(gauge)
+        return g["time"].to_numpy(float), g["forcez"].to_numpy(float), "in-run force gauge (every step)"
+    f = casedata.read_dsph_csv(run / "csv" / f"Force{name}.csv")
+    return f["Time"].to_numpy(float), f["ForceFluid.z"].to_numpy(float), "ComputeForces (PARTs only)"
 
-    Returns columns ``time``, ``vt_r``, ``cs`` and the run parameters; in 3-D the force is divided
-    by the cylinder length ``cylLen`` (C_S per unit length, comparable with 2-D).
+
+def cylinder_cs(run: str | Path, gauge: str = "Cylinder") -> tuple[pd.DataFrame, dict]:
+    """C_S against vt/r of a forced cylinder entry (2-D or 3-D), from :func:`body_force`.
+
+    Returns columns ``time``, ``vt_r``, ``cs`` and the run parameters (``force_source`` added); in
+    3-D the force is divided by the cylinder length ``cylLen`` (C_S per unit length, as in 2-D).
     """
     p = run_params(run)
-    g = casedata.read_gauge(Path(run) / f"GaugesForce_{gauge}.csv")
+    t, fz, p["force_source"] = body_force(run, gauge)
     length = p.get("cylLen", 1.0) if p["dim"] == 3 else 1.0
     v, r = p["vEntry"], p["cylR"]
-    df = pd.DataFrame({"time": g["time"].to_numpy(float)})
-    df["vt_r"] = slamming.submergence(df["time"], p["gap0"] / v, v, r)
-    df["cs"] = slamming.slamming_coefficient(g["forcez"].to_numpy(float), p["rhop0"], v, r, length)
+    df = pd.DataFrame({"time": t})
+    df["vt_r"] = slamming.submergence(t, p["gap0"] / v, v, r)
+    df["cs"] = slamming.slamming_coefficient(fz, p["rhop0"], v, r, length)
     return df, p
 
 
@@ -88,22 +101,22 @@ def cylinder_summary(df: pd.DataFrame, p: dict) -> dict:
         "mean_dev_cw": slamming.mean_relative_deviation(df["vt_r"], df["cs"], cw["vt_over_r"], cw["Cs"],
                                                         *CS_DEVIATION_WINDOW),
         "first_force_ms_before_contact": early,
+        "force_source": p["force_source"],
         "run": Path(p["run"]).name,
     }
 
 
 def wedge_cw(run: str | Path, gauge: str = "Wedge") -> tuple[pd.DataFrame, dict]:
-    """Wedge coefficient C_w(t) from the in-run force gauge; columns ``time``, ``zeta_h``, ``cw``.
+    """Wedge coefficient C_w(t) from :func:`body_force`; columns ``time``, ``zeta_h``, ``cw``.
 
     ``zeta_h`` = penetration of the apex / wedge height, t from the geometric contact gap0/V.
     """
     p = run_params(run)
-    g = casedata.read_gauge(Path(run) / f"GaugesForce_{gauge}.csv")
+    t, fz, p["force_source"] = body_force(run, gauge)
     v = p["vEntry"]
     t0 = p["gap0"] / v
-    t = g["time"].to_numpy(float)
     df = pd.DataFrame({"time": t, "zeta_h": v * (t - t0) / p["wedgeH"]})
-    df["cw"] = slamming.wedge_coefficient(g["forcez"].to_numpy(float), t, t0, p["rhop0"], v, p["deadrise"])
+    df["cw"] = slamming.wedge_coefficient(fz, t, t0, p["rhop0"], v, p["deadrise"])
     return df, p
 
 
@@ -116,6 +129,7 @@ def wedge_summary(df: pd.DataFrame, p: dict) -> dict:
             "cw_min": float(c.min()) if len(c) else math.nan,
             "cw_max": float(c.max()) if len(c) else math.nan,
             "von_karman": slamming.WEDGE_VON_KARMAN, "wagner": slamming.WEDGE_WAGNER,
+            "force_source": p["force_source"],
             "run": Path(p["run"]).name}
 
 

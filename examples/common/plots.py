@@ -46,7 +46,7 @@ def save_table(rows: Sequence[dict] | pd.DataFrame, path: str | Path, notes: Seq
     return path
 
 
-def cylinder_references(ax: plt.Axes, xmax: float = 1.2) -> None:
+def cylinder_references(ax: plt.Axes, xmax: float = 3.1) -> None:
     """Campbell & Weynberg, Miao's fit and the von Karman (pi) / Wagner (2 pi) flat-plate values."""
     cw = casedata.read_ref("cylinder_cs_campbell_weynberg_1980")
     miao = casedata.read_ref("cylinder_cs_miao_1989_fit")
@@ -74,7 +74,7 @@ def cs_single(run: Run, path: str | Path) -> Path:
     ax.plot(xs, ys, color="tab:blue", lw=1.8, label="smoothed")
     ax.set_ylim(bottom=min(0.0, float(np.nanmin(df["cs"])) if len(df) else 0.0))
     ax.legend(fontsize=7)
-    ax.set_title(f"Cylinder water entry: {lab}")
+    ax.set_title(f"Cylinder water entry: {lab}\nforce: {p['force_source']}", fontsize=10)
     fig.tight_layout(rect=(0, 0.04, 1, 1))
     _method_note(fig, smoothing.describe(analysis.CS_SMOOTH_WIDTH, "vt/r"))
     return save(fig, path)
@@ -97,7 +97,7 @@ def cs_panels(runs: Sequence[Run], path: str | Path, title: str) -> Path:
     for ax in axes.flat[n:]:
         ax.set_visible(False)
     axes.flat[0].legend(fontsize=6)
-    fig.suptitle(title)
+    fig.suptitle(f"{title} (force: {runs[0][1]['force_source']})")
     fig.tight_layout(rect=(0, 0.03, 1, 0.97))
     _method_note(fig, smoothing.describe(analysis.CS_SMOOTH_WIDTH, "vt/r"))
     return save(fig, path)
@@ -118,7 +118,7 @@ def cs_compare(runs: Sequence[Run], path: str | Path, title: str) -> Path:
     ax_raw.set_ylim(-1, 12)
     ax_raw.legend(fontsize=6)
     ax_s.legend(fontsize=6)
-    fig.suptitle(title)
+    fig.suptitle(f"{title} (force: {runs[0][1]['force_source']})")
     fig.tight_layout(rect=(0, 0.03, 1, 0.97))
     _method_note(fig, smoothing.describe(analysis.CS_SMOOTH_WIDTH, "vt/r"))
     return save(fig, path)
