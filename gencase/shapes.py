@@ -245,6 +245,9 @@ class Ellipsoid(Shape):
     def face_ids(self):
         return [1]
 
+    def face_halfwidth(self, face):
+        return 0.6  # as the cylinder's tube (not observed for spheres: [I])
+
     def face_distance(self, p, face):
         # exact for a sphere; for an ellipsoid the radial gap scaled by the smallest semi-axis
         return np.abs(self._rho(p) - 1.0) * float(self.rad.min())

@@ -291,8 +291,8 @@ def test_sphere_volume(tmp_path):
     body = '<setmkbound mk="0" /><drawsphere radius="0.4"><point x="0.5" y="0.5" z="0.5" /></drawsphere>'
     c = make_case3d(tmp_path, body, dp=0.02)
     n = len(block(c, "fixed", 0))
-    # full mode: the sphere of radius R + dp/2 (rule of the fixture disc), within 1 % of its volume
-    assert n * 0.02 ** 3 == pytest.approx(4 / 3 * np.pi * 0.41 ** 3, rel=0.01)
+    # full mode: the sphere of radius R + 0.6 dp (band of the cylinder tube), within 1 % of its volume
+    assert n * 0.02 ** 3 == pytest.approx(4 / 3 * np.pi * 0.412 ** 3, rel=0.01)
 
 
 def test_extrude_and_polygon_equal_box(tmp_path):
