@@ -39,9 +39,11 @@ How the solver's main loop uses it (``fs = FloatingSystem.from_case(case)``):
   ``fs.run(t, dt, pos, vel, ace, ridp, predictor=False, save_step=...)``.
 * ``t`` is the time at the start of the step; ``pos`` (n, 3) float64 and ``vel`` (n, >=3) float32
   are updated in place; ``ace`` (n, 3) float32 without gravity.  ``save_step`` = step number + 1
-  when ``t + dt`` reaches the next output time (else None): the body data of that output are then
-  kept, and ``fs.float_info_part(cpart)`` / ``fs.float_info_head(timeout, mkboundfirst)`` give the
-  PartFloatInfo records (``dsph.files.append_float_info``).
+  when ``t + dt`` reaches the next output time (else None; during FtPause the forces are then
+  still summed for the output).  Every Verlet/corrector call keeps its body data, so at any
+  PART (also a last one forced by ``-nsteps``) ``fs.float_info_part(cpart[, step])`` and
+  ``fs.float_info_head(timeout, mkboundfirst)`` give the PartFloatInfo records
+  (``dsph.files.append_float_info``).
 * The solver checks the new floating positions for the domain (OUTPOS aborts, spec §6).
 """
 from __future__ import annotations
@@ -327,6 +329,7 @@ class FloatingSystem:
             self.ang_dof[:, [0, 2]] = False
             self.vel[:, 1] = 0
             self.omega[:, [0, 2]] = 0
+        self.nsteps = 0
         self._saved = self._record(0.0, 0, np.zeros((nb, 3)), np.zeros((nb, 3)), np.zeros((nb, 3)),
                                    np.zeros((nb, 3)), np.zeros((nb, 3)), np.zeros((nb, 3)))
 
@@ -369,6 +372,8 @@ class FloatingSystem:
         """
         save = save_step is not None and not predictor
         paused = t < self.ftpause
+        if not predictor:
+            self.nsteps += 1
         if paused and not save:
             return
         ridp = np.ascontiguousarray(ridp, dtype=np.int64)
@@ -408,8 +413,9 @@ class FloatingSystem:
                 self.faceang = np.float32((f64(w_new) - f64(self.omega)) / tau)
                 self.angles = self.angles + tau * w_new
                 self.center, self.vel, self.omega = center, v_new, w_new
-        if save:
-            self._saved = self._record(t + tau, save_step, elin, eang, flin, fang, pre_lin, pre_ang)
+        if not predictor:
+            step = save_step if save_step is not None else self.nsteps
+            self._saved = self._record(t + tau, step, elin, eang, flin, fang, pre_lin, pre_ang)
 
     # -- output -------------------------------------------------------------------------------
     @property
@@ -439,8 +445,11 @@ class FloatingSystem:
             mass=np.float32(self.mass), massp=np.float32(self.massp),
             radius=np.zeros(len(self.bodies), dtype=np.float32))
 
-    def float_info_part(self, cpart: int) -> FloatInfoPart:
-        """PartFloatInfo record of the last saved output (PART 0: the initial state)."""
+    def float_info_part(self, cpart: int, step: int | None = None) -> FloatInfoPart:
+        """PartFloatInfo record after the last Verlet/corrector update (before any: the initial state).
+
+        ``step`` replaces the recorded step number (``save_step``, else the count of updates).
+        """
         s = self._saved
-        return FloatInfoPart(cpart=cpart, time=s["time"], step=s["step"],
+        return FloatInfoPart(cpart=cpart, time=s["time"], step=s["step"] if step is None else step,
                              **{k: v for k, v in s.items() if k not in ("time", "step")})

@@ -214,3 +214,15 @@ def test_floating_ridp_maps_ids_to_array_slots():
     np.testing.assert_array_equal(idp[ridp], [100, 101, 102, 103])
     with pytest.raises(DsphError, match="1 floating particles are missing"):
         floating_ridp(idp[idp != 102], 100, 4)
+
+
+def test_record_follows_every_update_for_forced_parts():
+    p0 = disc()
+    fs = FloatingSystem([make_body(p0, 4.85)], G, data2d=True)
+    pos, vel = p0.copy(), np.zeros((len(p0), 3), dtype=np.float32)
+    t = symplectic(fs, pos, vel, no_fluid, 1e-3, 30)              # no save_step given
+    rec = fs.float_info_part(1)
+    assert rec.step == 30 and rec.time == pytest.approx(t)
+    np.testing.assert_array_equal(rec.center, fs.center)
+    assert rec.fvel[0, 2] == pytest.approx(-9.81 * t, rel=1e-5)
+    assert fs.float_info_part(1, step=77).step == 77
