@@ -272,7 +272,8 @@ def run(cfg: Config) -> None:
                                                   group_of[[ln[0] for ln in r.lines]]))
         if cfg.savecsv is not None:
             r.elev.write()
-            print(f"SaveCSV> {r.elev.paths()}")
+            for path in r.elev.paths():
+                print(f"SaveCSV> {path}")
     for c in r.csvs.values():
         c.write()
         print(f"SaveCSV> {c.path}")
