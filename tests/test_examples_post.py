@@ -295,3 +295,9 @@ def test_without_gauge_file_the_computeforces_csv_is_used(tmp_path):
     assert df["cs"].iloc[1] == pytest.approx(9.236261672140e03 / (1000 * 25 * 0.1))
     assert df["vt_r"].iloc[1] == pytest.approx((5 * 0.010003 - 0.05) / 0.1)
     assert is_png(plots.cs_single((df, p, "fixture"), tmp_path / "cf.png"))
+
+
+def test_coarse_samples_are_not_smoothed():
+    x = np.arange(0.0, 3.0, 0.2)  # one value per PART
+    xs, ys = smoothing.moving_average(x, np.cos(x), 0.05)
+    assert xs.size == 0 and ys.size == 0
