@@ -199,3 +199,20 @@ def test_definition_not_found(tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert rc == 1 and err == f"gencase: {tmp_path / 'Nope_Def'}: XML file was not found " \
                               "(tried the name as given, with .xml and with _Def.xml)"
+
+
+def test_python_m_gencase_and_save_list(tmp_path):
+    """``python -m gencase``; ``-save:-all,+vtkall`` drops the bi4 but Case.xml/Case.out stay (spec §10.1)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+    src = tmp_path / "Ok_Def.xml"
+    src.write_text(BASE)
+    repo = Path(__file__).resolve().parents[1]
+    r = subprocess.run([sys.executable, "-m", "gencase", str(src)[:-4], str(tmp_path / "o" / "Case"),
+                        "-save:-all,+vtkall"], capture_output=True, text=True, cwd=repo, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["Case.out", "Case.xml", "Case_All.vtk"]
+    r = subprocess.run([sys.executable, "-m", "gencase", str(src), str(tmp_path / "o2" / "Case"), "-dp:x"],
+                       capture_output=True, text=True, cwd=repo, timeout=300)
+    assert r.returncode == 1 and r.stderr.strip() == "gencase: -dp: expected a number after -dp:, not 'x'"
