@@ -125,6 +125,8 @@ def parse_args(argv: list[str]) -> Config:
         raise DsphError("no boundary selection: give -onlymk, -onlyid or -onlypos")
     if cfg.gaugecsv is not None and cfg.scaling is None:
         raise DsphError("-gaugecsv needs -cs:rho:v:r[:L]", element="-gaugecsv")
+    if cfg.gaugecsv is not None and cfg.savecsv is None:
+        raise DsphError("-gaugecsv writes a CSV: give -savecsv <file>", element="-gaugecsv")
     return cfg
 
 
@@ -253,13 +255,7 @@ def run_parts(cfg: Config) -> None:
         print(f"LoadData> {path}\nForces> n:{int(sel.sum())} x {int(fluid.sum())}")
     extra_names: list[str] = []
     if cfg.scaling is not None:
-        if cfg.contact is not None:
-            t0 = cfg.contact
-        elif swl is None:
-            raise DsphError("no fluid to find the still-water level: give -contact:t0 or -swl:z",
-                            element="-cs")
-        else:
-            t0 = contact_time(np.array(times), np.array(zlow), swl, cfg.scaling.v)
+        t0 = _contact(cfg, times, zlow, swl)
         cs = cfg.scaling.cs(np.array(fz), setup.dim)
         pen = cfg.scaling.penetration(np.array(times), t0)
         rows = [(c, t, n, v + [cs[i], pen[i]]) for i, (c, t, n, v) in enumerate(rows)]
@@ -281,6 +277,35 @@ def run_parts(cfg: Config) -> None:
         write_text(cfg.saveascii, "".join(ascii_rows))
 
 
+def _contact(cfg: Config, times: list[float], zlow: list[float], swl: float | None) -> float:
+    """Contact time: ``-contact:t0``, else when the body's lowest particle reaches the still water."""
+    if cfg.contact is not None:
+        return cfg.contact
+    if swl is None:
+        raise DsphError("no fluid to find the still-water level: give -contact:t0 or -swl:z", element="-cs")
+    return contact_time(np.array(times), np.array(zlow), swl, cfg.scaling.v)
+
+
+def _lowest_points(cfg: Config) -> tuple[list[float], list[float], float | None]:
+    """Part times, lowest z of the selected body and still-water level (-swl, else the highest fluid
+    particle of the first part), from the Part files."""
+    blocks = cfg.source.blocks()
+    cfg.filter.check_mks(cfg.source.mk_types())
+    times, zlow, swl = [], [], cfg.swl
+    for _, path in cfg.source.parts():
+        part = read_part(path, blocks)
+        ptype = part.ptype
+        sel = cfg.filter.mask(part.idp, ptype, part.mk if blocks is not None else None, part.pos,
+                              part.vel) & (ptype != TYPE_FLUID)
+        if not sel.any():
+            raise DsphError("the filters select no boundary particle", file=path, element="-onlymk")
+        if swl is None and (ptype == TYPE_FLUID).any():
+            swl = float(part.pos[ptype == TYPE_FLUID, 2].max())
+        times.append(part.time)
+        zlow.append(float(part.pos[sel, 2].min()))
+    return times, zlow, swl
+
+
 def run_gauge(cfg: Config) -> None:
     """``-gaugecsv``: Cs and vt/r added to a solver force-gauge CSV (spec gauges.md)."""
     try:
@@ -292,18 +317,18 @@ def run_gauge(cfg: Config) -> None:
     if missing:
         raise DsphError(f"expected the force-gauge columns {need}, missing {missing}", file=cfg.gaugecsv,
                         line=1)
-    if cfg.contact is None:
-        raise DsphError("-gaugecsv needs the contact time -contact:t0", element="-contact")
+    if cfg.contact is None and not cfg.selected:
+        raise DsphError("-gaugecsv needs the contact time: -contact:t0, or -dirdata with the body "
+                        "selection (-onlymk) to find it", element="-contact")
+    t0 = cfg.contact if cfg.contact is not None else _contact(cfg, *_lowest_points(cfg))
     dim = 3 if cfg.scaling.length is not None else 2
     df["Cs [-]"] = cfg.scaling.cs(df["forcez [N]"].to_numpy(), dim)
-    df["vt/r [-]"] = cfg.scaling.penetration(df["time [s]"].to_numpy(), cfg.contact)
+    df["vt/r [-]"] = cfg.scaling.penetration(df["time [s]"].to_numpy(), t0)
     cols = list(df.columns)
     lines = [cfg.sep.join(cols)]
     for row in df.itertuples(index=False):
         lines.append(cfg.sep.join(["%f" % row[0]] + ["%g" % v for v in row[1:]]))
-    out = _csv_path(cfg.savecsv) if cfg.savecsv is not None else None
-    if out is None:
-        raise DsphError("-gaugecsv writes a CSV: give -savecsv <file>")
+    out = _csv_path(cfg.savecsv)
     if cfg.createdirs:
         out.parent.mkdir(parents=True, exist_ok=True)
     write_text(out, "\n".join(lines) + "\n")

@@ -76,6 +76,18 @@ def test_gaugecsv_mode(tmp_path):
     np.testing.assert_allclose(vals[:, 6], [-0.5, 0.0, 0.5], atol=1e-6)
 
 
+def test_gaugecsv_contact_time_from_the_parts(tmp_path):
+    """Without -contact, -dirdata and the body mk give t0 (0.05 m gap / 5 m/s = 0.01 s)."""
+    gauge = tmp_path / "g.csv"
+    gauge.write_text("time [s];force [N];forcex [N];forcey [N];forcez [N]\n"
+                     "0.000000;0;0;0;0\n0.010000;1;0;0;1\n0.020000;2;0;0;2\n")
+    argv = ["-gaugecsv", str(gauge), "-dirdata", str(SOLVER / "cylinder_entry_2d" / "data"), "-onlymk:20",
+            "-cs:1000:5:0.1", "-savecsv", str(tmp_path / "Cs")]
+    assert main(argv) == 0
+    vals = np.loadtxt(tmp_path / "Cs.csv", delimiter=";", skiprows=1)
+    np.testing.assert_allclose(vals[:, 6], [-0.5, 0.0, 0.5], atol=1e-3)
+
+
 def test_results_do_not_depend_on_thread_count(tmp_path):
     import numba
     data = str(SOLVER / "dambreak_2d" / "data")
