@@ -325,3 +325,12 @@ def test_lists_state_and_text_variables(tmp_path):
     np.testing.assert_allclose(block(c, "fixed", 0), [[0, 0, 0.5], [0.5, 0, 0.5], [1.0, 0, 0.5]], atol=1e-12)
     np.testing.assert_allclose(block(c, "fluid", 0), [[0, 0, 0], [0, 0, 1]], atol=1e-12)
     assert c.program.printed == ["n=3"]
+
+
+@pytest.mark.parametrize("mode,n", [("full", 5177), ("face", 296)])
+def test_disc_counts_of_real_gencase(tmp_path, mode, n):
+    """Spec §4.3 [V]: a 2-D disc R=0.1 at dp 0.0025 gives full 5177 and face 296 nodes."""
+    body = (f'<setmkfluid mk="0" /><drawpoint x="0" y="0" z="0" /><setdrawmode mode="{mode}" />'
+            '<setmkbound mk="0" /><drawcylinder radius="0.1"><point x="0.5" y="-0.1" z="0.5" />'
+            '<point x="0.5" y="0.1" z="0.5" /></drawcylinder>')
+    assert len(block(make_case(tmp_path, body, dp=0.0025, xmin=-0.05, xmax=1.0), "fixed", 0)) == n
