@@ -43,6 +43,9 @@ TORAD = math.pi / 180.0
 TODEG = 180.0 / math.pi
 TWOPI = math.pi + math.pi
 
+#: Most linked movements one step may run through (a loop of zero durations would never end).
+_MAX_LINKS = 100000
+
 _MOTION_TAGS = ("wait", "mvrect", "mvrectace", "mvrot", "mvrotace", "mvcir", "mvcirace",
                 "mvrectsinu", "mvrotsinu", "mvcirsinu", "mvpredef", "mvfile", "mvrectfile",
                 "mvrotfile", "mvnull")
@@ -376,7 +379,7 @@ class _Obj:
     def _run_active(self, am: _Active, t: float, dt: float, tfin: float) -> bool:
         modif = False
         dt2, t2 = dt, t
-        while True:
+        for _ in range(_MAX_LINKS):
             mov = am.mov
             dtmov = am.finish - t2 if tfin > am.finish else dt2
             dtover = dt2 - dtmov
@@ -391,6 +394,9 @@ class _Obj:
                 if t2 <= am.finish or am.flash:
                     continue
             break
+        else:
+            raise DsphError(f"the chain of movements from id={am.mov.id} never ends within one step "
+                            "(a loop of zero or negative durations?)", element="<motion>")
         if tfin > am.finish:
             am.dead = True
         return modif

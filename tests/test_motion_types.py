@@ -267,3 +267,10 @@ def test_bad_anglesunits():
     with pytest.raises(DsphError, match="anglesunits must be"):
         system('<objreal ref="0"><begin mov="1" start="0"/><mvrot id="1" duration="1" anglesunits="grad">'
                '<vel ang="1"/><axisp1 x="0" y="0" z="0"/><axisp2 x="0" y="0" z="1"/></mvrot></objreal>')
+
+
+def test_zero_duration_loop_is_reported():
+    ms = system('<objreal ref="0"><begin mov="1" start="0"/><wait id="1" duration="0" next="2"/>'
+                '<wait id="2" duration="0" next="1"/></objreal>')
+    with pytest.raises(DsphError, match="never ends"):
+        ms.step(0.0, 0.1)
