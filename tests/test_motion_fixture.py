@@ -60,3 +60,18 @@ def test_reference_particles_match_real_partmotionref(fixtures_dir, case, begin,
     np.testing.assert_array_equal(ids, real.id)
     np.testing.assert_array_equal(ps, real.ps)
     np.testing.assert_array_equal(dis, real.dis)
+
+
+def test_reference_positions_follow_the_motion_in_double(fixtures_dir):
+    """PartMotionRef.ibi4 stores the moving body's reference particles in double: our motion up
+    to each PART time must give them to double rounding (accumulated over ~400 solver steps)."""
+    case = fixtures_dir / "gencase" / "cylinder_entry_2d"
+    real = read_motion_ref(fixtures_dir / "solver" / "cylinder_entry_2d" / "data" / "PartMotionRef.ibi4")
+    for part in real.parts[1:]:
+        ms = MotionSystem.from_case(read_casexml(case / "Case.xml"))
+        pos, t = real.head.ps.copy(), 0.0
+        for dt in np.full(40, part.time / 40):
+            for st in ms.step(t, dt):
+                pos, _ = move_particles(st, pos, dt, True)
+            t += dt
+        np.testing.assert_allclose(pos, part.posref, rtol=0, atol=1e-13)
