@@ -25,6 +25,7 @@ from dsph.kernels import KernelConstants
 from measuretool import hvars as hv
 from measuretool.csvout import MeasureCsv
 from measuretool.interpolate import kernel_sums, shepard
+from measuretool.support import interaction_kernel
 from measuretool.points import PointSet, parse_points_def, read_points_file, read_points_pos
 from measuretool.track import Tracker
 from partvtk import vtkout
@@ -149,15 +150,6 @@ class _Run:
     elev: hv.HvarsCsv | None = None
 
 
-def _interaction(cfg: Config, h: float, dim: int) -> KernelConstants:
-    """Kernel of the interpolation; -distinter_2h / -distinter scale the support (and h)."""
-    if cfg.distinter is not None:
-        h = cfg.distinter / 2.0
-    elif cfg.distinter_2h is not None:
-        h = h * cfg.distinter_2h
-    return KernelConstants.compute(h, dim)
-
-
 def _points_of_part(cfg: Config, k: int, tracker: Tracker | None, part, ptype, mk) -> np.ndarray:
     """Measuring points for the k-th processed part."""
     if cfg.pointspos is not None:
@@ -236,7 +228,7 @@ def run(cfg: Config) -> None:
     blocks = cfg.source.blocks()
     first = read_part(parts[0][1], blocks)
     dim = 2 if first.head.data2d else 3
-    kernel = _interaction(cfg, first.head.h, dim)
+    kernel = interaction_kernel(first.head.h, dim, cfg.distinter_2h, cfg.distinter)
     pointset = (cfg.points if cfg.points is not None
                 else PointSet(cfg.pointspos[0], [(0, cfg.pointspos.shape[1])]))
     base = cfg.savecsv if cfg.savecsv is not None else cfg.savevtk

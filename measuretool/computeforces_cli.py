@@ -29,6 +29,7 @@ from measuretool.csvout import force_header, force_row
 from measuretool.forces import (KERNEL_WENDLAND, VISCO_ARTIFICIAL, VISCO_LAMINAR,
                                 ForceModel, boundary_acceleration, total_force)
 from measuretool.slamming import Scaling, contact_time
+from measuretool.support import interaction_kernel
 from partvtk import vtkout
 from partvtk.args import Option, OptionReader
 from partvtk.dataset import DataSource
@@ -151,11 +152,6 @@ def _setup(cfg: Config, first, ptype: np.ndarray, sel: np.ndarray, mk) -> _Setup
     head = src.head()
     xml = src.case_xml()
     dim = 2 if first.head.data2d else 3
-    h = first.head.h
-    if cfg.distinter is not None:
-        h = cfg.distinter / 2.0
-    elif cfg.distinter_2h is not None:
-        h *= cfg.distinter_2h
     kind = KERNEL_WENDLAND
     if xml is not None:
         kind = int(xml.parameter_values().get("Kernel", KERNEL_WENDLAND))
@@ -185,8 +181,8 @@ def _setup(cfg: Config, first, ptype: np.ndarray, sel: np.ndarray, mk) -> _Setup
             raise DsphError("the selection mixes floating particles with other boundaries or several "
                             "floating bodies; select one floating mk", element="-onlymk")
         floating_mass, massp = _floating_masses(cfg, int(mks[0]))
-    return _Setup(KernelConstants.compute(h, dim), ForceModel(kind, vtype, v * vbf, cs0), gravity, dim,
-                  floating_mass, massp)
+    kernel = interaction_kernel(first.head.h, dim, cfg.distinter_2h, cfg.distinter)
+    return _Setup(kernel, ForceModel(kind, vtype, v * vbf, cs0), gravity, dim, floating_mass, massp)
 
 
 def _floating_masses(cfg: Config, mk: int) -> tuple[float, float]:

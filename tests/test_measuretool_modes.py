@@ -53,3 +53,18 @@ def test_pointspos_gives_the_same_values_as_fixed_points(tmp_path):
     assert main(["-dirdata", str(DATA), "-pointspos", str(f), "-onlytype:-all,+fluid", "-vars:-all,+press",
                  "-savecsv", str(tmp_path / "P")]) == 0
     np.testing.assert_allclose(_csv(tmp_path / "P_Press.csv"), _csv(TOOLS / "Measure_Press.csv"), rtol=2e-5)
+
+
+def test_distinter_options(tmp_path):
+    """-distinter_2h:1 is the default; -distinter:d equals -distinter_2h:d/2h; a wider support keeps
+    the kernel normalised (kernel sum ~1 at a point deep in the water)."""
+    h = 0.014142136089503765                       # H of the cylinder_entry_2d Part files
+    common = ["-dirdata", str(DATA), "-pointsdef:pt=0.3:0:0.1", "-onlytype:-all,+fluid", "-vars:-all,+kcorr"]
+    runs = {"d": [], "a": ["-distinter_2h:1"], "b": ["-distinter_2h:1.5"], "c": [f"-distinter:{3 * h!r}"]}
+    for name, extra in runs.items():
+        assert main(common + extra + ["-savecsv", str(tmp_path / name)]) == 0
+    kc = {name: _csv(tmp_path / f"{name}_Kcorr.csv")[:, 2] for name in runs}
+    np.testing.assert_array_equal(kc["a"], kc["d"])
+    np.testing.assert_allclose(kc["c"], kc["b"], rtol=1e-6)
+    assert not np.allclose(kc["b"], kc["d"], rtol=1e-4)
+    np.testing.assert_allclose(kc["b"][0], 1.0, atol=0.02)
