@@ -30,6 +30,18 @@ NOT_SUPPORTED = {
 }
 
 
+_POINTS = {"point"}
+# Child elements each command accepts; any other child is an error (commands not listed take none).
+CHILDREN = {
+    "drawbox": {"boxfill", "point", "size", "endpoint", "layers"}, "drawcylinder": {"point", "layers"},
+    "drawsphere": {"point", "layers"}, "drawellipsoid": {"point", "radius"},
+    "drawextrude": {"point", "extrude", "layers"}, "fillbox": {"modefill", "point", "size", "endpoint"},
+    "fillpoint": {"modefill"}, "fillvoidpoint": set(),
+    **{c: _POINTS for c in ("drawpoints", "drawline", "drawlines", "drawtriangle", "drawquadri",
+                            "drawpolygon", "drawprism", "drawpyramid", "drawbeach", "rotateline")},
+}
+
+
 @dataclass
 class ShapeRecord:
     """A shape kept for ``shapeout``: its polygons and global mk."""
@@ -120,6 +132,7 @@ class Program:
         tag = el.tag
         handler = getattr(self, "c_" + tag, None)
         if handler is not None:
+            self.rd.check_children(el, CHILDREN.get(tag, set()))
             handler(el)
             return
         if tag in NOT_SUPPORTED:

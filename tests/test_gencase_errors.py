@@ -127,6 +127,8 @@ CASES = [  # (id, text to replace, replacement, element, expected message part)
      'parameter key="Kernel"', "value 'x' is not a number"),
     ("zero-radius", '<drawcylinder radius="0.2">', '<drawcylinder radius="0">', "drawcylinder",
      "radius must be positive"),
+    ("unknown-child", "<boxfill>solid</boxfill>", '<boxfill>solid</boxfill><sizes x="1" />', "sizes",
+     "element 'sizes' is invalid inside <drawbox>"),
     ("expression-syntax", '<size x="1" y="2" z="1" />', '<size x="#1+*2" y="2" z="1" />', "size",
      "invalid expression"),
 ]
