@@ -334,3 +334,24 @@ def test_disc_counts_of_real_gencase(tmp_path, mode, n):
             '<setmkbound mk="0" /><drawcylinder radius="0.1"><point x="0.5" y="-0.1" z="0.5" />'
             '<point x="0.5" y="0.1" z="0.5" /></drawcylinder>')
     assert len(block(make_case(tmp_path, body, dp=0.0025, xmin=-0.05, xmax=1.0), "fixed", 0)) == n
+
+
+@pytest.mark.parametrize("mode", [1, 2, 3])
+def test_rhopgradient_modes(tmp_path, mode):
+    """Spec §2.2: two water columns (tops z=1.0 and z=0.5): column depth (2), depth below the highest
+    fluid particle (3), uniform rhop0 (1); the speed of sound from the maximum depth."""
+    body = ('<setmkfluid mk="0" /><drawbox><boxfill>solid</boxfill><point x="0" y="-1" z="0" />'
+            '<size x="0.5" y="2" z="1" /></drawbox><drawbox><boxfill>solid</boxfill>'
+            '<point x="0.7" y="-1" z="0" /><size x="0.5" y="2" z="0.5" /></drawbox>')
+    src = tmp_path / "R_Def.xml"
+    src.write_text(DEF.format(body=body, dp=0.1, xmin=-0.5, xmax=2.5, lb=1, lf=1).replace(
+        '<gamma value="7" />', f'<gamma value="7" /><rhopgradient value="{mode}" />'))
+    c = build_case(src, "R")
+    p, rho = c.parts.pos, c.parts.rhop.astype(float)
+    assert c.derived.depth == pytest.approx(1.0)
+    assert c.derived.cs0 == pytest.approx(20 * math.sqrt(9.81 * 1.0))
+    ztop = {1: np.full(len(p), np.nan), 2: np.where(p[:, 0] < 0.6, 1.0, 0.5), 3: np.full(len(p), 1.0)}[mode]
+    b = c.derived.b
+    hydro = 1000 * (1 + 1000 * 9.81 * (ztop - p[:, 2]) / b) ** (1 / 7)
+    expect = np.full(len(p), 1000.0) if mode == 1 else hydro
+    np.testing.assert_allclose(rho, expect, rtol=1e-6)
