@@ -82,7 +82,9 @@ def _expand(argv: Sequence[str], depth: int = 0) -> list[str]:
                     raise DsphError("expected a file name after -opt", element='Parameter "-opt"')
                 if depth >= _MAX_OPT_NESTING:
                     raise DsphError(f"more than {_MAX_OPT_NESTING} nested -opt files", file=path)
-                tokens = Path(path).read_text(encoding="utf-8", errors="replace").split()
+                text = Path(path).read_text(encoding="utf-8", errors="replace")
+                # In a file '#' comments out the rest of its line.
+                tokens = [t for line in text.splitlines() for t in line.split("#", 1)[0].split()]
                 if len(tokens) > _MAX_OPT_TOKENS:
                     raise DsphError(f"more than {_MAX_OPT_TOKENS} arguments in an option file",
                                     file=path)
