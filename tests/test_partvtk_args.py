@@ -27,7 +27,7 @@ def test_words_values_paths_and_comments(tmp_path):
 
 def test_flags_numbers_and_missing_path():
     r = OptionReader(["-createdirs", "-csvsep:1", "-kcusedummy:0", "-onlypos:0.8:-1:-1:2:1:0.3", "-savecsv"])
-    a, b, c, d, e = list(r)[:4] + [None]
+    a, b, c, d = list(r)[:4]
     assert a.flag() is True and b.flag() is True and c.flag() is False
     assert d.numbers(6) == [0.8, -1, -1, 2, 1, 0.3]
     with pytest.raises(DsphError, match="expected 3 values"):
