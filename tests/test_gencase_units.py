@@ -355,3 +355,25 @@ def test_rhopgradient_modes(tmp_path, mode):
     hydro = 1000 * (1 + 1000 * 9.81 * (ztop - p[:, 2]) / b) ** (1 / 7)
     expect = np.full(len(p), 1000.0) if mode == 1 else hydro
     np.testing.assert_allclose(rho, expect, rtol=1e-6)
+
+
+@pytest.mark.parametrize("fl,massbody,masspart,i22", [
+    ('<floating mkbound="3" relativeweight="0.5" />', 125.0, 10.0, 5.0),
+    ('<floating mkbound="3" rhopbody="500"><masspart value="distributed_bodymass" /></floating>',
+     125.0, 5.0, 5.0),
+    ('<floating mkbound="3"><massbody value="50" /></floating>', 50.0, 10.0, 2.0),
+])
+def test_floating_body_of_a_square(tmp_path, fl, massbody, masspart, i22):
+    """5x5 nodes, dp 0.1 (spec §6.2): massbody from the particle count, centre = mean, inertia of point
+    masses m = massbody/25 about it: I22 = m*sum(dx^2+dz^2) = m*1.0, I11 = I33 = m*0.5."""
+    body = ('<setmkfluid mk="0" /><drawpoint x="0" y="0" z="0" /><setmkbound mk="3" /><drawbox>'
+            '<boxfill>solid</boxfill><point x="0.8" y="-1" z="0.8" /><size x="0.4" y="2" z="0.4" />'
+            '</drawbox>')
+    src = tmp_path / "F_Def.xml"
+    text = DEF.format(body=body, dp=0.1, xmin=-0.5, xmax=2.5, lb=1, lf=1)
+    src.write_text(text.replace("    </casedef>", f"<floatings>{fl}</floatings>\n    </casedef>"))
+    f = build_case(src, "F").floating[3]
+    m = massbody / 25
+    assert (f.massbody, f.masspart) == (pytest.approx(massbody), pytest.approx(masspart))
+    np.testing.assert_allclose(f.center, (1.0, 0.0, 1.0), atol=1e-12)
+    np.testing.assert_allclose(f.inertia, np.diag([0.5 * m, i22, 0.5 * m]), atol=1e-12)
