@@ -121,7 +121,8 @@ def _write_part(cfg: Config, part: PartData, ptype: np.ndarray, mk: np.ndarray |
     for out in cfg.outputs:
         keep = out.filter.mask(part.idp, ptype, mk, part.pos, part.vel)
         cols = particle_columns(part, ptype, mk, keep, out.vars)
-        pos = part.pos[keep] if part.pos_double else part.pos[keep].astype(np.float32)
+        # Real PartVTK files hold float positions (POINTS n float), also for double Part data.
+        pos = part.pos[keep].astype(np.float32)
         if out.kind in ("savevtk", "savevtp"):
             arrays = {VARIABLES[k].label: v for k, v in cols.items()}
             poly = vtkout.points_polydata(pos, arrays, scalars="Idp")

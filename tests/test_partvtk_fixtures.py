@@ -121,8 +121,8 @@ def test_3d_case_bi4_with_filexml(tmp_path):
     assert main(["-filedata", str(g / "Case.bi4"), "-filexml", str(g / "Case.xml"),
                  "-savevtk", str(tmp_path / "All"), "-vars:+mk"]) == 0
     ours, real = (vtkout_read(p) for p in (tmp_path / "All_0000.vtk", g / "Case_All.vtk"))
-    np.testing.assert_allclose(vtk_to_numpy(ours.GetPoints().GetData()),
-                               vtk_to_numpy(real.GetPoints().GetData()), rtol=0, atol=1e-7)
+    np.testing.assert_array_equal(vtk_to_numpy(ours.GetPoints().GetData()),
+                                  vtk_to_numpy(real.GetPoints().GetData()))
     a, b = _arrays(ours), _arrays(real)
     for k in ("Idp", "Vel", "Rhop", "Type", "Mk"):
         np.testing.assert_array_equal(a[k].astype(np.float64), b[k].astype(np.float64), err_msg=k)
