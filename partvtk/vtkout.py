@@ -2,9 +2,10 @@
 
 The real tools write legacy binary POLYDATA (fixtures, README "VTK"): ``POINTS n float``,
 one vertex cell per point, ``Idp`` as the active ``SCALARS`` and every other array in
-``FIELD FieldData``. vtk 9 writes the same layout with file version 4.2 (the real files say 3.0;
-readers treat both alike). ``-savevtp`` (pydsph extra) writes XML ``.vtp`` files plus one
-``.pvd`` collection holding each part's physical time.
+``FIELD FieldData``. vtk 9 writes that layout as file version 4.2; :func:`write_legacy` patches the
+two header details that differ, so the files are byte-identical to the real ones (checked on
+every fixture). ``-savevtp`` (pydsph extra) writes XML ``.vtp`` files plus one ``.pvd`` collection
+holding each part's physical time.
 """
 from __future__ import annotations
 
