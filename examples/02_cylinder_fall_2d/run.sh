@@ -28,7 +28,8 @@ step gencase "$GENCASE" "$OUT/CylinderFall2D_Def" "$OUT/Case" -save:all -dp:"$DP
 step dualsphysics "$DUALSPHYSICS" "$OUT/Case" "$OUT" -svres $(solver_options)
 step partvtk-fluid "$PARTVTK" -dirdata "$OUT/data" -savevtk "$OUT/particles/PartFluid" -onlytype:-all,+fluid
 step partvtk-body "$PARTVTK" -dirdata "$OUT/data" -savevtk "$OUT/particles/PartCylinder" -onlytype:-all,+floating
-step floatinginfo "$FLOATINGINFO" -dirdata "$OUT/data" -savedata "$OUT/csv/FloatingMotion"
+# post.py needs the centre only: without the motion columns FloatingInfo needs no PartMotionRef.ibi4
+step floatinginfo "$FLOATINGINFO" -dirdata "$OUT/data" -savemotion:0 -savedata "$OUT/csv/FloatingMotion"
 step computeforces "$COMPUTEFORCES" -dirdata "$OUT/data" -onlymk:60 -savecsv "$OUT/csv/ForceFloating"
 step post "$PYTHON" "$case_dir/post.py" run "$OUT"
 echo "== done: $OUT/penetration.png"
