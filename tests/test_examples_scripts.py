@@ -130,8 +130,8 @@ def test_make_main_is_the_quick_5ms_cylinder_and_incremental(tmp_path):
     dry = make("-n", "main", "RES=thesis").stdout
     assert "RES=quick V=5" in dry and "01_cylinder_entry_2d/out/V5_dp0.01_L2.0x0.5_h1.2_c20" in dry
     stamp = EXAMPLES / "01_cylinder_entry_2d" / "out" / "V5_dp0.01_L2.0x0.5_h1.2_c20" / "done.stamp"
-    if stamp.exists():
-        pytest.skip("a real main run exists; not touching it")
+    if stamp.parent.exists():
+        pytest.skip("a real main run folder exists; not touching it")
     stamp.parent.mkdir(parents=True)
     try:
         stamp.touch()
