@@ -28,11 +28,11 @@ from measuretool.interpolate import kernel_sums, shepard
 from measuretool.support import interaction_kernel
 from measuretool.points import PointSet, parse_points_def, read_points_file, read_points_pos
 from measuretool.track import Tracker
-from partvtk import vtkout
-from partvtk.args import OptionReader, parse_plus_minus
-from partvtk.dataset import DataSource
-from partvtk.selection import ParticleFilter
-from partvtk.variables import particle_mass, pressure
+from dsph import vtkio
+from dsph.toolargs import OptionReader, parse_plus_minus
+from dsph.tooldata import DataSource
+from dsph.toolselect import ParticleFilter
+from dsph.toolvars import particle_mass, pressure
 
 PROG = "measuretool"
 
@@ -201,8 +201,8 @@ def _measure_part(run: _Run, k: int, path: Path, blocks, tracker: Tracker | None
                      [kc[line] for line in run.lines])
     if cfg.savevtk is not None:
         arrays = {MVARS[key][0]: np.asarray(out[key], dtype=np.float32) for key in cfg.vars}
-        vtkout.write_legacy(run.base.with_name(f"{cfg.savevtk.name}_{part.cpart:04d}.vtk"),
-                            vtkout.points_polydata(points.astype(np.float32), arrays))
+        vtkio.write_legacy(run.base.with_name(f"{cfg.savevtk.name}_{part.cpart:04d}.vtk"),
+                            vtkio.points_polydata(points.astype(np.float32), arrays))
     print(f"LoadData> {path}")
 
 
@@ -252,14 +252,14 @@ def run(cfg: Config) -> None:
         _measure_part(r, k, path, blocks, tracker)
     # Definition files first, then the CSVs: all after every part was measured.
     idx = {"Idx": np.arange(len(pointset.pos), dtype=np.uint32)}
-    vtkout.write_legacy(base.with_name(f"{base.name}_PointsDef.vtk"),
-                        vtkout.points_polydata(pointset.pos, idx, scalars="Idx"))
+    vtkio.write_legacy(base.with_name(f"{base.name}_PointsDef.vtk"),
+                        vtkio.points_polydata(pointset.pos, idx, scalars="Idx"))
     if r.elev is not None:
         group_of = np.zeros(len(pointset.pos), dtype=np.int32)
         for g, (a, n) in enumerate(pointset.groups):
             group_of[a:a + n] = g
-        vtkout.write_legacy(base.with_name(f"{base.name}_EtaLinesDef.vtk"),
-                            vtkout.lines_polydata(np.array([pointset.pos[ln[0]] for ln in r.lines]),
+        vtkio.write_legacy(base.with_name(f"{base.name}_EtaLinesDef.vtk"),
+                            vtkio.lines_polydata(np.array([pointset.pos[ln[0]] for ln in r.lines]),
                                                   np.array([pointset.pos[ln[-1]] for ln in r.lines]),
                                                   group_of[[ln[0] for ln in r.lines]]))
         if cfg.savecsv is not None:

@@ -30,11 +30,11 @@ from measuretool.forces import (KERNEL_WENDLAND, VISCO_ARTIFICIAL, VISCO_LAMINAR
                                 ForceModel, boundary_acceleration, total_force)
 from measuretool.slamming import Scaling, contact_time
 from measuretool.support import interaction_kernel
-from partvtk import vtkout
-from partvtk.args import Option, OptionReader
-from partvtk.dataset import DataSource
-from partvtk.selection import ParticleFilter
-from partvtk.variables import particle_mass, pressure
+from dsph import vtkio
+from dsph.toolargs import Option, OptionReader
+from dsph.tooldata import DataSource
+from dsph.toolselect import ParticleFilter
+from dsph.toolvars import particle_mass, pressure
 
 PROG = "computeforces"
 
@@ -245,8 +245,8 @@ def run_parts(cfg: Config) -> None:
         zlow.append(float(part.pos[sel, 2].min()))
         fz.append(force[2])
         if cfg.savevtk is not None:
-            vtkout.write_legacy(cfg.savevtk.with_name(f"{cfg.savevtk.name}_{cpart:04d}.vtk"),
-                                vtkout.points_polydata(part.pos[sel].astype(np.float32),
+            vtkio.write_legacy(cfg.savevtk.with_name(f"{cfg.savevtk.name}_{cpart:04d}.vtk"),
+                                vtkio.points_polydata(part.pos[sel].astype(np.float32),
                                                        {"Idp": part.idp[sel], "Ace": ace}, scalars="Idp"))
         print(f"LoadData> {path}\nForces> n:{int(sel.sum())} x {int(fluid.sum())}")
     extra_names: list[str] = []

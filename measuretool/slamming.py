@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dsph.errors import DsphError
-from partvtk.args import Option
+from dsph.toolargs import Option
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,6 @@
 """partvtk: DualSPHysics Part files to VTK / CSV (the PartVTK tool, spec §4.3).
 
-Also home, for now, of the pieces the measuretool package shares with it: the DualSPHysics
-option syntax (:mod:`partvtk.args`), particle filters (:mod:`partvtk.selection`), variable
-derivation (:mod:`partvtk.variables`) and VTK writing (:mod:`partvtk.vtkout`).
+The pieces it shares with the other post tools live in dsph: option syntax (:mod:`dsph.toolargs`),
+data-folder access (:mod:`dsph.tooldata`), particle filters (:mod:`dsph.toolselect`), variable
+derivation (:mod:`dsph.toolvars`) and VTK writing (:mod:`dsph.vtkio`).
 """

@@ -18,11 +18,12 @@ import numpy as np
 
 from dsph.errors import DsphError, cli_entry
 from dsph.files import PartData, read_part
-from partvtk import csvout, vtkout
-from partvtk.args import Option, OptionReader
-from partvtk.dataset import DataSource
-from partvtk.selection import ParticleFilter
-from partvtk.variables import DEFAULT_VARS, VARIABLES, parse_vars, particle_columns
+from dsph import vtkio
+from partvtk import csvout
+from dsph.toolargs import Option, OptionReader
+from dsph.tooldata import DataSource
+from dsph.toolselect import ParticleFilter
+from dsph.toolvars import DEFAULT_VARS, VARIABLES, parse_vars, particle_columns
 
 PROG = "partvtk"
 # Output option -> file extension of its per-part files (None: one file for all parts).
@@ -125,9 +126,9 @@ def _write_part(cfg: Config, part: PartData, ptype: np.ndarray, mk: np.ndarray |
         pos = part.pos[keep].astype(np.float32)
         if out.kind in ("savevtk", "savevtp"):
             arrays = {VARIABLES[k].label: v for k, v in cols.items()}
-            poly = vtkout.points_polydata(pos, arrays, scalars="Idp")
+            poly = vtkio.points_polydata(pos, arrays, scalars="Idp")
             path = out.file(part.cpart)
-            (vtkout.write_legacy if out.kind == "savevtk" else vtkout.write_vtp)(path, poly)
+            (vtkio.write_legacy if out.kind == "savevtk" else vtkio.write_vtp)(path, poly)
             out.pvd.append((part.time, path.name))
             print(f"Save{'VTK' if out.kind == 'savevtk' else 'VTP'}> {path}  np:{len(pos)}")
         elif out.kind == "savecsv":
@@ -153,8 +154,8 @@ def run(cfg: Config) -> None:
         elif out.kind == "savestatscsv":
             out.stats = csvout.StatsCsv(out.base.with_name(out.base.name + ".csv"), cfg.sep)
         if out.filter.posmin is not None:
-            vtkout.write_legacy(out.base.with_name(out.base.name + "_OnlyPos.vtk"),
-                                vtkout.box_polydata(out.filter.posmin, out.filter.posmax))
+            vtkio.write_legacy(out.base.with_name(out.base.name + "_OnlyPos.vtk"),
+                                vtkio.box_polydata(out.filter.posmin, out.filter.posmax))
     for cpart, path in parts:
         print(f"LoadData> {path}")
         part = read_part(path, blocks)
@@ -165,7 +166,7 @@ def run(cfg: Config) -> None:
         if out.stats is not None:
             out.stats.write()
         if out.kind == "savevtp":
-            vtkout.write_pvd(out.base.with_name(out.base.name + ".pvd"), out.pvd)
+            vtkio.write_pvd(out.base.with_name(out.base.name + ".pvd"), out.pvd)
 
 
 @cli_entry(PROG)

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from dsph.atomic import atomic_path
-from partvtk.variables import VARIABLES
+from dsph.toolvars import VARIABLES
 
 _AXES = "xyz"
 

@@ -12,7 +12,7 @@ from vtk.util.numpy_support import vtk_to_numpy
 
 from conftest import FIXTURES
 from partvtk.cli import main
-from partvtk.vtkout import read_polydata as vtkout_read
+from dsph.vtkio import read_polydata as vtkout_read
 
 SOLVER = FIXTURES / "solver"
 TOOLS = FIXTURES / "tools"

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dsph.errors import DsphError
-from partvtk.args import Option, parse_int_list, parse_plus_minus
+from dsph.toolargs import Option, parse_int_list, parse_plus_minus
 
 TYPE_CODES = {"fixed": 0, "moving": 1, "floating": 2, "fluid": 3}
 TYPE_NAMES = list(TYPE_CODES)

@@ -16,7 +16,7 @@ from dsph.casexml import CaseXml, ParticleBlock, read_casexml
 from dsph.constants import TYPE_CODE
 from dsph.errors import DsphError
 from dsph.files import MkBlock, PartHead, read_part_head
-from partvtk.args import Option, OptionReader, parse_int_list
+from dsph.toolargs import Option, OptionReader, parse_int_list
 
 _PART_NAME = re.compile(r"Part_(\d{4,})\.bi4$")
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from partvtk.args import Option, parse_plus_minus
+from dsph.toolargs import Option, parse_plus_minus
 
 
 @dataclass(frozen=True)
