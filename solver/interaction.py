@@ -80,7 +80,7 @@ def kernel_fac(rr2, cte, kernel):
     return cubic_fac(rr2, cte[C_H], cte[C_KB], cte[C_KC], cte[C_KD])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pos, vel, rho, press, ptype, mass,
                  cte, acc, dim3, kernel, visco_kind, ddt, floating, boundp2):
     """Sum the contributions of particles ``b0..b1`` (one contiguous cell strip) on particle a.
@@ -184,7 +184,7 @@ def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pos, vel, rho,
     return acx, acy, acz, arp, dl, visc, cancel
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _bound_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pos, vel, rho, ptype, mass, cte, arp, visc,
                  dim3, kernel, floating):
     """Continuity (§2.8) and viscous dt term of boundary particle a from fluid/floating b0..b1.

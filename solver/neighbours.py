@@ -109,14 +109,17 @@ class CellGrid:
     ----------
     mapmin, mapmax : (3,) float64 corners of the simulation domain (MapRealPosMin/Max).
     scell : cell size (2h).
+    dim3 : 3-D case; in 2-D there is a single cell in y whatever the domain's y size.
     """
 
-    def __init__(self, mapmin: np.ndarray, mapmax: np.ndarray, scell: float):
+    def __init__(self, mapmin: np.ndarray, mapmax: np.ndarray, scell: float, dim3: bool):
         self.mapmin = np.asarray(mapmin, dtype=np.float64)
         self.mapmax = np.asarray(mapmax, dtype=np.float64)
         self.scell = float(scell)
         size = self.mapmax - self.mapmin
         self.ncells3 = np.maximum(np.ceil(size / self.scell).astype(np.int64), 1)
+        if not dim3:
+            self.ncells3[1] = 1
         self.ncx, self.ncy, self.ncz = (int(v) for v in self.ncells3)
         self.ncells = self.ncx * self.ncy * self.ncz
         self.beginb = np.zeros(self.ncells + 1, dtype=np.int64)

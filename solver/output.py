@@ -2,8 +2,8 @@
 
 Written through :mod:`dsph.files` (every file atomically): ``Part_NNNN.bi4`` (float ``Pos``
 unless SavePosDouble), ``PartInfo.ibi4`` (one item per part), ``Part_Head.ibi4``,
-``PartOut_000.obi4`` (created at start, one item per part with exclusions) and
-``PartMotionRef.ibi4`` when moving bodies exist.
+``PartOut_000.obi4`` (created at start, one item per part with exclusions),
+``PartMotionRef.ibi4`` when moving bodies exist and ``PartFloatInfo.ibi4`` with floatings.
 """
 from __future__ import annotations
 
@@ -87,6 +87,11 @@ class DataWriter:
         files.append_part_out(self.dir / "PartOut_000.obi4", self.out_head, files.PartOutPart(
             cpart=cpart, time=float(time), nout=len(idp), idp=idp, pos=pos, vel=vel, rhop=rho,
             motive=motive, pos_double=self.pos_double))
+
+    def float_info(self, floatings, cpart: int) -> None:
+        """Append the floating bodies' record of this part to PartFloatInfo.ibi4."""
+        head = floatings.float_info_head(float(self.cfg.p("TimeOut")), self.case.mkboundfirst, APP_NAME)
+        files.append_float_info(self.dir / "PartFloatInfo.ibi4", head, floatings.float_info_part(cpart))
 
     def start_motion_ref(self, mkbound: list[int], ref_ids: np.ndarray, ref_pos: np.ndarray) -> None:
         """Create PartMotionRef.ibi4: three reference particles per moving block."""

@@ -108,7 +108,11 @@ def run(opts: RunOptions) -> int:
     if case.nmoving:
         from solver.motion import MotionSystem
         motion = MotionSystem.from_case(case)
-    sim = Simulation(case, particles, cfg, motion)
+    floatings = None
+    if case.nfloat:
+        from solver.floating import FloatingSystem
+        floatings = FloatingSystem.from_case(case)
+    sim = Simulation(case, particles, cfg, motion, floatings)
     if opts.partbegin is not None:
         sim.time = float(particles.time)
         sim.nstep = int(particles.step)
@@ -139,7 +143,8 @@ def run(opts: RunOptions) -> int:
     parts_rows: list[dict] = []
     cpart = int(opts.partbegin or 0)
     state = {"last_wall": _time.perf_counter(), "last_step": sim.nstep, "dts": [], "dtmodif": 0,
-             "sim_start": _time.perf_counter(), "nout": dict(sim.nout), "maxcells": 0}
+             "sim_start": _time.perf_counter(), "nout": dict(sim.nout), "maxcells": 0,
+             "first_step": sim.nstep}
 
     def save_part(cp: int) -> None:
         st = sim.state
@@ -189,6 +194,8 @@ def run(opts: RunOptions) -> int:
                     f"Current np: {st.np:,}")
         if writer is not None and writer.motion_ref is not None:
             writer.motion_ref_part(cp, sim.time, sim.nstep, sim.motion_ref_positions())
+        if writer is not None and floatings is not None:
+            writer.float_info(floatings, cp)
         state.update(last_wall=now, last_step=sim.nstep, dts=[], dtmodif=sim.dtstep.dtmodif,
                      nout=dict(sim.nout))
         log.flush()
@@ -197,6 +204,7 @@ def run(opts: RunOptions) -> int:
         writer.start_motion_ref(*sim.motion_ref_setup())
     save_part(cpart)
     tnext = tout * (math.floor(sim.time / tout + 1e-9) + 1)
+    sim.tnext = tnext
     bar = None
     if runlog.is_terminal():
         from tqdm import tqdm
@@ -214,6 +222,7 @@ def run(opts: RunOptions) -> int:
                 cpart += 1
                 save_part(cpart)
                 tnext = tout * (math.floor(sim.time / tout + 1e-9) + 1)
+                sim.tnext = tnext
     except SimulationAbort as e:
         aborted = e
     finally:
@@ -226,7 +235,7 @@ def run(opts: RunOptions) -> int:
     log("", f"[Simulation {'aborted' if aborted else 'finished'}  {runlog.date_str()}]")
     if aborted:
         log(f"*** ABORTED: {aborted.oneline()}", "    (the last good PART written is kept)")
-    pss = case.np * max(sim.nstep - state.get("first_step", 0), 1) / max(sim_run, 1e-9)
+    pss = case.np * max(sim.nstep - state["first_step"], 1) / max(sim_run, 1e-9)
     log(f"Particles of simulation (initial): {case.np:,}",
         f"DTs adjusted to DtMin............: {sim.dtstep.dtmodif:,}",
         f"Excluded particles...............: {sum(sim.nout.values()):,}",
@@ -250,6 +259,8 @@ def run(opts: RunOptions) -> int:
         "- data/Part_Head.ibi4........: Binary file with basic information of simulation data.")
     if writer is not None and writer.motion_ref is not None:
         log("- data/PartMotionRef.ibi4....: Binary file with reference points of moving bodies.")
+    if writer is not None and floatings is not None:
+        log("- data/PartFloatInfo.ibi4....: Binary file with floating body data for each PART.")
     log("", f"Finished execution (code={1 if aborted else 0}).")
     log.flush()
     runlog.write_run_parts(dirout / "RunPARTs.csv", parts_rows)

@@ -63,21 +63,25 @@ class Simulation:
     Parameters
     ----------
     case : Case.xml model; particles : Case.bi4 data (``dsph.files.PartData``).
-    cfg : resolved configuration; motion : ``solver.motion.MotionSystem`` or None.
+    cfg : resolved configuration; motion : ``solver.motion.MotionSystem`` or None;
+    floatings : ``solver.floating.FloatingSystem`` or None (needed when the case has floatings).
     """
 
-    def __init__(self, case: CaseXml, particles, cfg: RunConfig, motion=None):
+    def __init__(self, case: CaseXml, particles, cfg: RunConfig, motion=None, floatings=None):
         self.case = case
         self.cfg = cfg
         self.motion = motion
+        self.floatings = floatings
+        #: next output time, so that floating bodies keep the data of the step that reaches it
+        self.tnext = math.inf
         p = cfg.params
         if int(p["Boundary"]) != 1:
             raise DsphError("mDBC (Boundary=2) is not supported by pydsph yet; use DBC", element="Boundary")
-        if case.nfloat:
-            raise DsphError("floating bodies are not supported by this solver build yet",
-                            element="floating")
         self.dim3 = cfg.dim3
         self.floating = case.nfloat > 0
+        if self.floating and floatings is None:
+            raise DsphError("the case has floating bodies: a FloatingSystem is needed", element="floating")
+        self.ridp = np.zeros(case.nfloat, dtype=np.int64)
         self.kernel = int(p["Kernel"])
         self.visco_kind = int(p["ViscoTreatment"])
         self.ddt = int(p["DensityDT"])
@@ -98,13 +102,15 @@ class Simulation:
                               side="right") - 1
         st.mk[:] = mkbound[blk]
         st.mass[:] = np.where(st.ptype == 3, cfg.massfluid, cfg.massbound)
+        for b in case.blocks_of("floating"):
+            st.mass[(st.idp >= b.begin) & (st.idp < b.begin + b.count)] = b.floating.masspart
         if not self.dim3:
             st.pos[:, 1] = cfg.posy2d
         if not self.symplectic:
             st.vel_m1[:] = st.vel
             st.rho_m1[:] = st.rho
         self.state = st
-        self.grid = CellGrid(cfg.mapmin, cfg.mapmax, cfg.scell)
+        self.grid = CellGrid(cfg.mapmin, cfg.mapmax, cfg.scell, cfg.dim3)
         self.cte = pack_constants(h=cfg.h, kernel=self.kernel, dim3=self.dim3, cs0=cfg.cs0,
                                   visco=float(p["Visco"]), visco_bound_factor=float(p["ViscoBoundFactor"]),
                                   ddt_value=float(p["DensityDTvalue"]), gz=float(cfg.gravity[2]), b=cfg.b,
@@ -175,6 +181,9 @@ class Simulation:
                 self.nout[m] += int(np.count_nonzero(st.outcode[npt - nout:npt] == m))
             st.np = npt - nout
         st.outcode[:npt] = 0
+        if self.floating:
+            sel = np.nonzero(st.ptype[self.npb:st.np] == TYPE_FLOATING)[0] + self.npb
+            self.ridp[st.idp[sel].astype(np.int64) - self.floatings.first_id] = sel
         return nout
 
     def interact(self) -> float:
@@ -213,12 +222,14 @@ class Simulation:
             integ.symplectic_predictor(self.npb, npt, dt, self.dom, cfg.gravity, st.pos_pre, st.vel_pre,
                                        st.rho_pre, st.ace, st.ar, st.ptype, st.pos, st.vel, st.rho,
                                        st.outcode, self.dim3, self.floating)
+            self.run_floatings(dt * 0.5, predictor=True)
             self.divide()
             npt = st.np
             dt_c = self.interact()
             integ.symplectic_corrector(self.npb, npt, dt, self.dom, cfg.gravity, st.pos_pre, st.vel_pre,
                                        st.rho_pre, st.ace, st.ar, st.ptype, st.ace, st.pos, st.vel, st.rho,
                                        st.outcode, self.dim3, self.floating, False)
+            self.run_floatings(dt, predictor=False)
             self.dtpre = min(dt_p, dt_c)
         else:
             dt = self.interact()
@@ -237,6 +248,7 @@ class Simulation:
             # Rotate: state n becomes n-1, the new state becomes current.
             st.vel_m1, st.vel, st.vel_new = st.vel, st.vel_new, st.vel_m1
             st.rho_m1, st.rho, st.rho_new = st.rho, st.rho_new, st.rho_m1
+            self.run_floatings(dt, predictor=False)
         if self.motion is not None:
             self.move_bodies(self.time, dt)
         self.divide()
@@ -244,6 +256,19 @@ class Simulation:
         self.nstep += 1
         self.dt_stats.append(dt)
         return dt
+
+    def run_floatings(self, tau: float, predictor: bool) -> None:
+        """Rigid-body update of the floating bodies (RunFloating, §4); a body leaving the domain aborts."""
+        if not self.floating:
+            return
+        st = self.state
+        save = self.nstep + 1 if (not predictor and self.time + tau >= self.tnext) else None
+        self.floatings.run(self.time, tau, st.pos, st.vel, st.ace, self.ridp, predictor=predictor,
+                           save_step=save)
+        p = st.pos[self.ridp]
+        if (~np.isfinite(p)).any() or (p < self.cfg.mapmin).any() or (p >= self.cfg.mapmax).any():
+            raise SimulationAbort(f"a floating particle left the domain at t={self.time:g}",
+                                  element="floating")
 
     def move_bodies(self, t: float, dt: float) -> None:
         """Apply the forced motion of [t, t+dt] to the moving boundaries (RunMotion, §5)."""
