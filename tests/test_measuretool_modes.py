@@ -5,7 +5,7 @@ import numpy as np
 
 from conftest import FIXTURES
 from measuretool.cli import main
-from partvtk.vtkout import read_polydata
+from dsph.vtkio import read_polydata
 from vtk.util.numpy_support import vtk_to_numpy
 
 CASE = "cylinder_entry_2d"

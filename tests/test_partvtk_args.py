@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from dsph.errors import DsphError
-from partvtk.args import OptionReader, parse_int_list, parse_plus_minus
+from dsph.toolargs import OptionReader, parse_int_list, parse_plus_minus
 
 
 def _opts(argv):
