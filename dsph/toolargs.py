@@ -15,8 +15,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable, Sequence
+from typing import Callable, Iterable, Sequence
 
+import numba
 import numpy as np
 
 from dsph.errors import DsphError
@@ -24,6 +25,7 @@ from dsph.errors import DsphError
 # DualSPHysics limits for option files (spec §4.1).
 _MAX_OPT_TOKENS = 50
 _MAX_OPT_NESTING = 10
+HELP_OPTIONS = ("-h", "-help", "--help", "-?")
 
 
 @dataclass(frozen=True)
@@ -173,3 +175,46 @@ def parse_plus_minus(opt: Option, known: Sequence[str], start: Iterable[str],
         else:
             selected.difference_update(members)
     return [k for k in known if k in selected]
+
+
+@dataclass
+class CommonOptions:
+    """Options every tool takes: ``-csvsep:0|1``, ``-createdirs:0|1`` and ``-threads:n`` (spec §4.1).
+
+    ``sep`` is the CSV separator (``;`` by default, ``,`` with ``-csvsep:1``); ``createdirs``
+    creates the folders of the output files (default, as DsphConfig ``createdirs=1``).
+    """
+
+    sep: str = ";"
+    createdirs: bool = True
+
+    def parse(self, opt: Option) -> bool:
+        """Take one of these options; False when ``opt`` is not one."""
+        if opt.name == "csvsep":
+            self.sep = "," if opt.flag() else ";"
+        elif opt.name == "createdirs":
+            self.createdirs = opt.flag()
+        elif opt.name == "threads":
+            n = int(opt.number(0, int))
+            if n > 0:
+                numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
+        else:
+            return False
+        return True
+
+    def make_dirs(self, *paths: Path | None) -> None:
+        """Create the parent folder of every output path given (None entries are skipped)."""
+        if self.createdirs:
+            for p in paths:
+                if p is not None:
+                    Path(p).parent.mkdir(parents=True, exist_ok=True)
+
+
+def tool_main(argv: Sequence[str], usage: str, run: Callable[[list[str]], None]) -> int:
+    """Body of every tool's ``main``: usage text for no argument (exit 1) or ``-h`` (exit 0),
+    else ``run(argv)`` and exit 0 (errors are turned into one line by :func:`dsph.errors.cli_entry`)."""
+    if not argv or argv[0].lower() in HELP_OPTIONS:
+        print(usage, end="")
+        return 0 if argv else 1
+    run(list(argv))
+    return 0

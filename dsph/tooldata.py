@@ -61,6 +61,11 @@ class DataSource:
             raise DsphError("no input: give -dirdata <folder> or -filedata <file.bi4>")
         return self.dirdata
 
+    def selects(self, cpart: int) -> bool:
+        """Whether PART ``cpart`` passes ``-first``, ``-last`` and ``-files``."""
+        return ((self.first is None or cpart >= self.first) and (self.last is None or cpart <= self.last)
+                and (self.files is None or cpart in self.files))
+
     def parts(self) -> list[tuple[int, Path]]:
         """(part number, path) of every Part file to process, in part order."""
         if self.filedata is not None:
@@ -76,9 +81,7 @@ class DataSource:
         if not found:
             raise DsphError("no Part_NNNN.bi4 files in the data folder", file=folder,
                             element="-dirdata")
-        sel = [(n, p) for n, p in found
-               if (self.first is None or n >= self.first) and (self.last is None or n <= self.last)
-               and (self.files is None or n in self.files)]
+        sel = [(n, p) for n, p in found if self.selects(n)]
         if not sel:
             raise DsphError(f"no Part file matches the part selection (files present: "
                             f"{found[0][0]}..{found[-1][0]})", file=folder)

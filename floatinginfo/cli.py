@@ -16,6 +16,7 @@ import numpy as np
 from dsph.casexml import read_casexml
 from dsph.errors import DsphError, cli_entry
 from dsph.files import read_float_info, read_motion_ref, read_part_head
+from dsph.toolargs import tool_main
 from floatinginfo.angles import body_angles
 from floatinginfo.options import USAGE, Options, parse
 from floatinginfo.penetration import contact_time, lowest_z, still_water_level
@@ -24,15 +25,13 @@ from floatinginfo.table import F_LONG, F_SHORT, VECTOR_GROUPS, Table
 
 def _case_xml(opts: Options, case_name: str | None):
     """The run's Case.xml: -filexml, else <dirdata>/../<CaseName>.xml when it exists."""
-    path = opts.filexml
-    if path is None and case_name:
+    if opts.source.filexml is None:
         guess = opts.dirdata.parent / f"{case_name}.xml"
-        path = guess if guess.is_file() else None
-    if path is None:
-        return None
-    if not path.is_file():
+        return read_casexml(guess) if case_name and guess.is_file() else None
+    path = Path(opts.source.filexml)
+    if path.name.upper() != "AUTO" and not path.is_file():
         raise DsphError("Case.xml not found", path, element="-filexml")
-    return read_casexml(path)
+    return opts.source.case_xml()
 
 
 def _check_case(case, fi, path: Path) -> None:
@@ -73,10 +72,9 @@ def build_tables(opts: Options) -> dict[Path, Table]:
             raise DsphError(f"mk {','.join(map(str, bad))} is not a floating body (floating mk: "
                             f"{','.join(map(str, mks))})", fpath, element="-onlymk")
         sel = [k for k in sel if mks[k] in opts.onlymk]
-    recs = [p for p in fi.parts if (opts.first is None or p.cpart >= opts.first)
-            and (opts.last is None or p.cpart <= opts.last)]
+    recs = [p for p in fi.parts if opts.source.selects(int(p.cpart))]
     if not recs:
-        raise DsphError("no PART in the selected range", fpath, element="-first/-last")
+        raise DsphError("no PART in the selected range", fpath, element="-first/-last/-files")
     cparts = np.array([p.cpart for p in recs])
     time = np.array([p.time for p in recs])
     series = {name: np.stack([getattr(p, name) for p in recs]) for name in
@@ -155,19 +153,19 @@ def _penetration_columns(t: Table, opts: Options, head, case, fi, k: int, cparts
         t.add("depth/D [-]", F_SHORT, depth / opts.nondim)
 
 
+def run(opts: Options) -> None:
+    """Build every table, then write them."""
+    tables = build_tables(opts)
+    for path, table in tables.items():
+        opts.common.make_dirs(path)
+        table.write(path, opts.common.sep)
+        print(f"Save> {path}")
+
+
 @cli_entry("floatinginfo")
 def main(argv: list[str]) -> int:
     """Entry point of ``floatinginfo`` (console script and ``python -m floatinginfo``)."""
-    if not argv or argv[0].lower() in ("-h", "-help", "--help", "-?"):
-        print(USAGE, end="")
-        return 0 if argv else 1
-    opts = parse(argv)
-    tables = build_tables(opts)
-    for path, table in tables.items():
-        path.parent.mkdir(parents=True, exist_ok=True)
-        table.write(path, opts.sep)
-        print(f"Save> {path}")
-    return 0
+    return tool_main(argv, USAGE, lambda a: run(parse(a)))
 
 
 if __name__ == "__main__":

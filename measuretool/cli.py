@@ -15,7 +15,6 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numba
 import numpy as np
 
 from dsph.cells import build_cell_list
@@ -29,7 +28,7 @@ from measuretool.support import interaction_kernel
 from measuretool.points import PointSet, parse_points_def, read_points_file, read_points_pos
 from measuretool.track import Tracker
 from dsph import vtkio
-from dsph.toolargs import OptionReader, parse_plus_minus
+from dsph.toolargs import CommonOptions, OptionReader, parse_plus_minus, tool_main
 from dsph.tooldata import DataSource
 from dsph.toolselect import ParticleFilter
 from dsph.toolvars import particle_mass, pressure
@@ -76,8 +75,7 @@ class Config:
     hvars: list[str] = field(default_factory=list)
     savecsv: Path | None = None
     savevtk: Path | None = None
-    sep: str = ";"
-    createdirs: bool = True
+    common: CommonOptions = field(default_factory=CommonOptions)
 
 
 def parse_args(argv: list[str]) -> Config:
@@ -85,7 +83,7 @@ def parse_args(argv: list[str]) -> Config:
     cfg = Config()
     reader = OptionReader(argv)
     for opt in reader:
-        if cfg.source.parse(opt, reader) or cfg.filter.parse(opt):
+        if cfg.source.parse(opt, reader) or cfg.filter.parse(opt) or cfg.common.parse(opt):
             continue
         name = opt.name
         if name == "points":
@@ -113,14 +111,6 @@ def parse_args(argv: list[str]) -> Config:
         elif name in ("savecsv", "savevtk"):
             p = Path(reader.path(opt))
             setattr(cfg, name, p.with_suffix("") if p.suffix.lower() in (".csv", ".vtk") else p)
-        elif name == "threads":
-            n = int(opt.number(0, int))
-            if n > 0:
-                numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
-        elif name == "csvsep":
-            cfg.sep = "," if opt.flag() else ";"
-        elif name == "createdirs":
-            cfg.createdirs = opt.flag()
         else:
             raise opt.fail("see measuretool -h")
     if cfg.points is None and cfg.pointspos is None:
@@ -233,17 +223,16 @@ def run(cfg: Config) -> None:
                 else PointSet(cfg.pointspos[0], [(0, cfg.pointspos.shape[1])]))
     base = cfg.savecsv if cfg.savecsv is not None else cfg.savevtk
     r = _Run(cfg, kernel, base, _lines(pointset) if cfg.elevation else [])
-    if cfg.createdirs:
-        base.parent.mkdir(parents=True, exist_ok=True)
+    cfg.common.make_dirs(base)
     if cfg.savecsv is not None:
         for key in cfg.vars:
             label, unit, ncomp = MVARS[key]
             r.csvs[key] = MeasureCsv(cfg.savecsv.with_name(f"{cfg.savecsv.name}_{label}.csv"),
-                                     label, unit, ncomp, pointset.pos, cfg.sep)
+                                     label, unit, ncomp, pointset.pos, cfg.common.sep)
     if cfg.elevation:
         thr = cfg.elev_threshold if cfg.elev_threshold is not None else (0.4 if dim == 2 else 0.5)
         r.elev = hv.HvarsCsv(base, ["eta"] + [v for v in cfg.hvars if v != "eta"],
-                             [pointset.pos[line[0]] for line in r.lines], thr, cfg.sep)
+                             [pointset.pos[line[0]] for line in r.lines], thr, cfg.common.sep)
     print(f"Config> Data:{dim}D  KcLimit:{cfg.kclimit if cfg.kclimit is not None else 0.5}  "
           f"KcUseDummy:{cfg.kcusedummy}  KcDummy:{cfg.kcdummy:f}")
     print(f"Config> Interpolation points:{len(pointset.pos)}")
@@ -274,11 +263,7 @@ def run(cfg: Config) -> None:
 @cli_entry(PROG)
 def main(argv: list[str]) -> int:
     """Entry point of ``measuretool`` (console script and ``python -m measuretool``)."""
-    if not argv or argv[0] in ("-h", "-help", "--help"):
-        print(USAGE, end="")
-        return 0 if argv else 1
-    run(parse_args(argv))
-    return 0
+    return tool_main(argv, USAGE, lambda a: run(parse_args(a)))
 
 
 if __name__ == "__main__":

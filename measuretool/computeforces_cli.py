@@ -15,7 +15,6 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numba
 import numpy as np
 import pandas as pd
 
@@ -31,7 +30,7 @@ from measuretool.forces import (KERNEL_WENDLAND, VISCO_ARTIFICIAL, VISCO_LAMINAR
 from measuretool.slamming import Scaling, contact_time
 from measuretool.support import interaction_kernel
 from dsph import vtkio
-from dsph.toolargs import Option, OptionReader
+from dsph.toolargs import CommonOptions, Option, OptionReader, tool_main
 from dsph.tooldata import DataSource
 from dsph.toolselect import ParticleFilter
 from dsph.toolvars import particle_mass, pressure
@@ -65,8 +64,7 @@ class Config:
     savecsv: Path | None = None
     saveascii: Path | None = None
     savevtk: Path | None = None
-    sep: str = ";"
-    createdirs: bool = True
+    common: CommonOptions = field(default_factory=CommonOptions)
 
 
 def _visco(opt: Option, kind: int) -> tuple[int, float, float]:
@@ -83,7 +81,7 @@ def parse_args(argv: list[str]) -> Config:
     reader = OptionReader(argv)
     for opt in reader:
         name = opt.name
-        if cfg.source.parse(opt, reader):
+        if cfg.source.parse(opt, reader) or cfg.common.parse(opt):
             continue
         if cfg.filter.parse(opt):
             cfg.selected |= name in ("onlymk", "onlyid", "onlypos")
@@ -108,14 +106,6 @@ def parse_args(argv: list[str]) -> Config:
             cfg.swl = float(opt.number())
         elif name in ("gaugecsv", "savecsv", "saveascii", "savevtk"):
             setattr(cfg, name, Path(reader.path(opt)))
-        elif name == "threads":
-            n = int(opt.number(0, int))
-            if n > 0:
-                numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
-        elif name == "csvsep":
-            cfg.sep = "," if opt.flag() else ";"
-        elif name == "createdirs":
-            cfg.createdirs = opt.flag()
         elif name in _UNSUPPORTED:
             raise opt.fail("this ComputeForces option is not implemented by pydsph")
         else:
@@ -258,13 +248,11 @@ def run_parts(cfg: Config) -> None:
         extra_names = ["Cs [-]", "vt/r [-]"]
         print(f"Slamming> contact time t0={t0:g} s (still-water level {swl if swl is not None else '-'})")
     unit = "N/m" if setup.dim == 2 else "N"
-    head = cfg.sep.join([force_header(unit, setup.floating_mass is not None, cfg.sep)] + extra_names)
-    if cfg.createdirs:
-        for p in (cfg.savecsv, cfg.saveascii):
-            if p is not None:
-                p.parent.mkdir(parents=True, exist_ok=True)
+    sep = cfg.common.sep
+    head = sep.join([force_header(unit, setup.floating_mass is not None, sep)] + extra_names)
+    cfg.common.make_dirs(cfg.savecsv, cfg.saveascii)
     if cfg.savecsv is not None:
-        text = head + "\n" + "".join(force_row(c, t, n, v, cfg.sep) + "\n" for c, t, n, v in rows)
+        text = head + "\n" + "".join(force_row(c, t, n, v, sep) + "\n" for c, t, n, v in rows)
         write_text(_csv_path(cfg.savecsv), text)
         print(f"SaveCSV> {_csv_path(cfg.savecsv)}")
     if cfg.saveascii is not None:
@@ -321,12 +309,11 @@ def run_gauge(cfg: Config) -> None:
     df["Cs [-]"] = cfg.scaling.cs(df["forcez [N]"].to_numpy(), dim)
     df["vt/r [-]"] = cfg.scaling.penetration(df["time [s]"].to_numpy(), t0)
     cols = list(df.columns)
-    lines = [cfg.sep.join(cols)]
+    lines = [cfg.common.sep.join(cols)]
     for row in df.itertuples(index=False):
-        lines.append(cfg.sep.join(["%f" % row[0]] + ["%g" % v for v in row[1:]]))
+        lines.append(cfg.common.sep.join(["%f" % row[0]] + ["%g" % v for v in row[1:]]))
     out = _csv_path(cfg.savecsv)
-    if cfg.createdirs:
-        out.parent.mkdir(parents=True, exist_ok=True)
+    cfg.common.make_dirs(out)
     write_text(out, "\n".join(lines) + "\n")
     print(f"SaveCSV> {out}")
 
@@ -334,15 +321,15 @@ def run_gauge(cfg: Config) -> None:
 @cli_entry(PROG)
 def main(argv: list[str]) -> int:
     """Entry point of ``computeforces`` (console script and ``python -m measuretool.computeforces_cli``)."""
-    if not argv or argv[0] in ("-h", "-help", "--help"):
-        print(USAGE, end="")
-        return 0 if argv else 1
-    cfg = parse_args(argv)
+    return tool_main(argv, USAGE, lambda a: run(parse_args(a)))
+
+
+def run(cfg: Config) -> None:
+    """Forces from the Part files, or Cs added to a force-gauge CSV (``-gaugecsv``)."""
     if cfg.gaugecsv is not None:
         run_gauge(cfg)
     else:
         run_parts(cfg)
-    return 0
 
 
 if __name__ == "__main__":

@@ -13,14 +13,13 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numba
 import numpy as np
 
 from dsph.errors import DsphError, cli_entry
 from dsph.files import PartData, read_part
 from dsph import vtkio
 from partvtk import csvout
-from dsph.toolargs import Option, OptionReader
+from dsph.toolargs import CommonOptions, Option, OptionReader, tool_main
 from dsph.tooldata import DataSource
 from dsph.toolselect import ParticleFilter
 from dsph.toolvars import DEFAULT_VARS, VARIABLES, parse_vars, particle_columns
@@ -58,8 +57,7 @@ class Output:
 class Config:
     source: DataSource = field(default_factory=DataSource)
     outputs: list[Output] = field(default_factory=list)
-    sep: str = ";"
-    createdirs: bool = True
+    common: CommonOptions = field(default_factory=CommonOptions)
 
 
 def _base(path: str) -> Path:
@@ -77,18 +75,12 @@ def parse_args(argv: list[str]) -> Config:
             if opt.name == "filexml":
                 # PartVTK 5.4 ignores it; pydsph reads Mk blocks from it when Part_Head.ibi4 is missing.
                 print("WARNING: -filexml is used only when the data folder has no Part_Head.ibi4")
+        elif cfg.common.parse(opt):
+            continue
         elif opt.name in _OUTPUTS:
             cfg.outputs.append(Output(opt.name, _base(reader.path(opt))))
         elif opt.name.startswith("only") or opt.name == "vars":
             _parse_output_option(cfg, opt)
-        elif opt.name == "threads":
-            n = int(opt.number(0, int))
-            if n > 0:
-                numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
-        elif opt.name == "csvsep":
-            cfg.sep = "," if opt.flag() else ";"
-        elif opt.name == "createdirs":
-            cfg.createdirs = opt.flag()
         else:
             raise opt.fail("see partvtk -h")
     if not cfg.outputs:
@@ -132,7 +124,8 @@ def _write_part(cfg: Config, part: PartData, ptype: np.ndarray, mk: np.ndarray |
             out.pvd.append((part.time, path.name))
             print(f"Save{'VTK' if out.kind == 'savevtk' else 'VTP'}> {path}  np:{len(pos)}")
         elif out.kind == "savecsv":
-            csvout.write_particles_csv(out.file(part.cpart), part.time, pos, ptype[keep], cols, cfg.sep)
+            csvout.write_particles_csv(out.file(part.cpart), part.time, pos, ptype[keep], cols,
+                                       cfg.common.sep)
             print(f"SaveCSV> {out.file(part.cpart)}  np:{len(pos)}")
         elif out.kind == "saveascii":
             csvout.write_particles_ascii(out.file(part.cpart), pos, cols)
@@ -147,12 +140,11 @@ def run(cfg: Config) -> None:
     _check(cfg)
     blocks = cfg.source.blocks()
     for out in cfg.outputs:
-        if cfg.createdirs:
-            out.base.parent.mkdir(parents=True, exist_ok=True)
+        cfg.common.make_dirs(out.base)
         if out.kind == "savecsv":
-            out.stats = csvout.StatsCsv(out.base.with_name(out.base.name + "_stats.csv"), cfg.sep)
+            out.stats = csvout.StatsCsv(out.base.with_name(out.base.name + "_stats.csv"), cfg.common.sep)
         elif out.kind == "savestatscsv":
-            out.stats = csvout.StatsCsv(out.base.with_name(out.base.name + ".csv"), cfg.sep)
+            out.stats = csvout.StatsCsv(out.base.with_name(out.base.name + ".csv"), cfg.common.sep)
         if out.filter.posmin is not None:
             vtkio.write_legacy(out.base.with_name(out.base.name + "_OnlyPos.vtk"),
                                 vtkio.box_polydata(out.filter.posmin, out.filter.posmax))
@@ -172,11 +164,7 @@ def run(cfg: Config) -> None:
 @cli_entry(PROG)
 def main(argv: list[str]) -> int:
     """Entry point of ``partvtk`` (console script and ``python -m partvtk``)."""
-    if not argv or argv[0] in ("-h", "-help", "--help"):
-        print(USAGE, end="")
-        return 0 if argv else 1
-    run(parse_args(argv))
-    return 0
+    return tool_main(argv, USAGE, lambda a: run(parse_args(a)))
 
 
 if __name__ == "__main__":
