@@ -1,0 +1,311 @@
+"""Run time against error of pydsph on the study's two 2-D validation cases, beside DualSPHysics's front.
+
+Cases (the study's own Def files of ``examples/``, water 2.0 x 0.5 m as in ``shared/perf-reference.md``):
+
+* ``cylinder``: 01_cylinder_entry_2d, r 0.1 m forced down at 5 m/s, to t = 0.06 s (as the reference
+  runs); error = mean relative deviation of the raw C_S from Campbell & Weynberg over
+  0.1 <= vt/r <= 1 (vt from the geometric contact at t = 0.02 s), and the error of the raw impact
+  peak against C_S(0) = 5.15;
+* ``fall``: 02_cylinder_fall_2d, the half-buoyant (500 kg/m^3) cylinder r 0.055 m released 0.5 m
+  above the water, to t = 0.5 s; error = RMS and maximum deviation of penetration/D from the six
+  Greenhow & Lin points.
+
+Errors are computed by the study's own analysis (``examples/common/analysis.py``). The force comes
+from ComputeForces on Part files written every ``CYLINDER_TOUT`` (the solver has no in-run force
+gauge yet; the analysis takes ``GaugesForce_Cylinder.csv`` instead as soon as the solver writes it).
+
+Variants (:data:`VARIANTS`) change the solver through its command-line options or the case constants.
+Every run lives in ``<workdir>/<case>/<variant>_dp<dp>/`` and leaves ``result.json``: a run with a
+result is not redone (``--redo`` forces it). The table of every result found is written to
+``results.csv`` / ``results.md`` and the figure to ``time_vs_error.png`` beside this script.
+
+Usage::
+
+    .venv/bin/python benchmarks/time_vs_error/run.py [--cases cylinder,fall] [--dp 0.02,0.014]
+        [--variants default,verlet,ddt0,cubic] [--threads 2] [--timeout 3600] [--table-only]
+"""
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import math
+import re
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parents[1]))
+
+from benchmarks.time_vs_error import pipeline  # noqa: E402
+from examples.common import analysis, setvars  # noqa: E402
+
+EXAMPLES = pipeline.REPO / "examples"
+PERF_REFERENCE = pipeline.SHARED / "perf-reference.md"
+#: Part interval of the cylinder runs [s]: 72 force samples over 0.1 <= vt/r <= 1 (0.018 s)
+CYLINDER_TOUT = 0.00025
+#: C_S of Campbell & Weynberg at contact (refdata/cylinder_cs_campbell_weynberg_1980.csv, vt/r = 0)
+CS_CW_CONTACT = 5.15
+
+
+@dataclass(frozen=True)
+class Case:
+    """One validation case: its Def file, the study variables set, the solver options, its errors."""
+
+    name: str
+    def_file: Path
+    variables: dict[str, str]
+    constants: dict[str, str]
+    solver_options: tuple[str, ...]
+    body_mk: int
+    #: error columns; the first is the one drawn against run time
+    errors: tuple[str, ...]
+    #: the perf-reference.md table of DualSPHysics on this case starts after this text
+    reference_heading: str
+    reference_error_column: str
+
+
+CASES = {
+    "cylinder": Case(
+        "cylinder", EXAMPLES / "01_cylinder_entry_2d" / "CylinderEntry2D_Def.xml",
+        {"vEntry": "5", "tankL": "2.0", "depth": "0.5"},
+        {"constantsdef.coefh": "1.2", "constantsdef.coefsound": "20", "constantsdef.speedsystem": "5"},
+        ("-tmax:0.06", f"-tout:{CYLINDER_TOUT}"), 20,
+        ("mean_dev_cw", "peak_err", "peak_cs_raw", "vt_r_at_peak_raw", "first_force_ms_before_contact"),
+        "Cylinder forced entry", "mean deviation"),
+    "fall": Case(
+        "fall", EXAMPLES / "02_cylinder_fall_2d" / "CylinderFall2D_Def.xml",
+        {"rhoBody": "500", "tankL": "2.0", "depth": "0.5", "tMax": "0.5"},
+        {"constantsdef.coefh": "1.2", "constantsdef.coefsound": "20"},
+        (), 60,
+        ("rms_err_D", "max_err_D", "body_mass_err"),
+        "Half-buoyant free fall", "RMS error"),
+}
+
+
+@dataclass(frozen=True)
+class Variant:
+    """A change of the study defaults: solver options and/or case constants per case."""
+
+    meaning: str
+    options: tuple[str, ...] = ()
+    constants: dict[str, dict[str, str]] = field(default_factory=dict)
+
+
+VARIANTS = {
+    "default": Variant("study defaults: Symplectic, Wendland, Fourtakas DDT 0.1, coefh 1.2, coefsound 20"),
+    "verlet": Variant("Verlet (Euler step every 40) instead of Symplectic", ("-verlet",)),
+    "ddt0": Variant("no density diffusion instead of Fourtakas", ("-ddt:0",)),
+    "cubic": Variant("cubic spline kernel instead of Wendland", ("-cubic",)),
+    "dsph": Variant("the constants of DualSPHysics's reference runs (shared/cases): coefh 1.0, "
+                    "coefsound 10 (cylinder) / 20 (fall)",
+                    constants={"cylinder": {"constantsdef.coefh": "1.0", "constantsdef.coefsound": "10"},
+                               "fall": {"constantsdef.coefh": "1.0"}}),
+}
+
+
+def run_folder(workdir: Path, case: Case, variant: str, dp: float) -> Path:
+    return workdir / case.name / f"{variant}_dp{dp:g}"
+
+
+def errors(case: Case, folder: Path) -> dict[str, float]:
+    """Error measures of a finished run, from the study's analysis code (examples/common/analysis.py)."""
+    if case.name == "cylinder":
+        df, p = analysis.cylinder_cs(folder)
+        s = analysis.cylinder_summary(df, p)
+        s["peak_err"] = abs(s["peak_cs_raw"] - CS_CW_CONTACT) / CS_CW_CONTACT
+        s["force_source"] = p["force_source"]
+    else:
+        df, p = analysis.fall_penetration(folder)
+        s = analysis.fall_summary(df, p)
+        # 2-D body mass per unit length against rho_b pi r^2 (the particle body is heavier at coarse dp)
+        mass = _floating_mass(folder / "Case.xml")
+        s["body_mass_err"] = mass / (p["rhoBody"] * math.pi * p["cylR"] ** 2) - 1.0
+    return {k: float(s[k]) for k in case.errors} | {k: s[k] for k in ("force_source",) if k in s}
+
+
+def _floating_mass(case_xml: Path) -> float:
+    from lxml import etree
+
+    tree = etree.parse(str(case_xml), etree.XMLParser(resolve_entities=False, no_network=True))
+    return float(tree.find(".//floatings/floating/massbody").get("value"))
+
+
+def run_one(case: Case, variant: str, dp: float, workdir: Path, threads: int, timeout_s: float,
+            redo: bool) -> dict:
+    """Gencase, solver, post tool and errors of one run; the result is kept in ``result.json``."""
+    folder = run_folder(workdir, case, variant, dp)
+    result_file = folder / "result.json"
+    if result_file.exists() and not redo:
+        return json.loads(result_file.read_text())
+    folder.mkdir(parents=True, exist_ok=True)
+    var = VARIANTS[variant]
+    row: dict = {"case": case.name, "variant": variant, "dp": dp, "threads": threads,
+                 "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "load_before": pipeline.load()}
+    defname = case.def_file.stem
+    setvars.set_vars(case.def_file, folder / f"{defname}.xml",
+                     case.variables | case.constants | var.constants.get(case.name, {}))
+    steps = [("gencase", [pipeline.tool("gencase"), str(folder / defname), str(folder / "Case"),
+                          f"-dp:{dp:g}", "-save:-vtkcells,-vtkfreept"]),
+             ("dualsphysics", [pipeline.tool("dualsphysics"), str(folder / "Case"), str(folder), "-svres",
+                               f"-ompthreads:{threads}", *case.solver_options, *var.options])]
+    if case.name == "cylinder":
+        steps.append(("computeforces", [pipeline.tool("computeforces"), "-dirdata", str(folder / "data"),
+                                        f"-onlymk:{case.body_mk}", "-savecsv",
+                                        str(folder / "csv" / "ForceCylinder")]))
+    else:
+        steps.append(("floatinginfo", [pipeline.tool("floatinginfo"), "-dirdata", str(folder / "data"),
+                                       "-savemotion:0", "-savedata", str(folder / "csv" / "FloatingMotion")]))
+    row["status"] = "ok"
+    for name, cmd in steps:
+        res = pipeline.run_step(name, cmd, folder, timeout_s)
+        row[f"{name}_wall_s"] = res.wall_s
+        if not res.ok:
+            row["status"] = f"{name} {'timeout' if res.timed_out else f'exit {res.rc}'}: {res.last_line}"
+            break
+    row["load_after"] = pipeline.load()
+    if (folder / "Run.csv").exists():
+        info = pipeline.run_info(folder)
+        row.update({k: info[k] for k in ("np", "steps", "tsim_s", "parts_out")})
+    if row["status"] == "ok":
+        row.update(errors(case, folder))
+    row["disk_MB"] = pipeline.disk_usage(folder) / 1e6
+    result_file.write_text(json.dumps(row, indent=1))
+    return row
+
+
+def observed_orders(df: pd.DataFrame, col: str) -> pd.Series:
+    """Order p = log(e_coarse/e_fine)/log(dp_coarse/dp_fine) of each run against the next coarser one
+    of the same case and variant (NaN for the coarsest)."""
+    out = pd.Series(np.nan, index=df.index)
+    for _, g in df.groupby(["case", "variant"]):
+        g = g.sort_values("dp", ascending=False)
+        e, dp = g[col].to_numpy(float), g["dp"].to_numpy(float)
+        out.loc[g.index[1:]] = np.log(e[:-1] / e[1:]) / np.log(dp[:-1] / dp[1:])
+    return out
+
+
+def reference_front(case: Case) -> pd.DataFrame:
+    """DualSPHysics's dp, run time and error on this case, read from the table in perf-reference.md."""
+    text = PERF_REFERENCE.read_text()
+    lines = text[text.index(case.reference_heading):].splitlines()
+    first = next(i for i, s in enumerate(lines) if s.startswith("|"))
+    table = itertools.takewhile(lambda s: s.startswith("|"), lines[first:])
+    rows = [[c.strip() for c in s.strip().strip("|").split("|")] for s in table]
+    header, body = rows[0], rows[2:]
+
+    def number(cell: str) -> float:
+        return float(re.sub(r"\s", "", re.match(r"[\d\s.]+", cell).group(0)))
+
+    idx = {name: header.index(next(h for h in header if h.startswith(name)))
+           for name in ("dp", "run time", case.reference_error_column)}
+    df = pd.DataFrame({"dp": [number(r[idx["dp"]]) for r in body],
+                       "tsim_s": [number(r[idx["run time"]]) for r in body],
+                       "error": [number(r[idx[case.reference_error_column]]) for r in body]})
+    if "%" in body[0][idx[case.reference_error_column]]:
+        df["error"] /= 100.0
+    return df
+
+
+def write_table(rows: list[dict]) -> pd.DataFrame:
+    """results.csv (every column) and results.md (the columns a reader compares) beside this script."""
+    df = pd.DataFrame(rows).sort_values(["case", "variant", "dp"], ascending=[True, True, False])
+    df = df.reset_index(drop=True)
+    for case in CASES.values():
+        sel = df["case"] == case.name
+        if case.errors[0] in df:
+            df.loc[sel, "order"] = observed_orders(df[sel], case.errors[0])
+    df["particle_steps_per_s"] = df["np"] * df["steps"] / df["tsim_s"]
+    df.to_csv(HERE / "results.csv", index=False, float_format="%.6g")
+    lines = []
+    for case in CASES.values():
+        d = df[df["case"] == case.name]
+        if d.empty:
+            continue
+        cols = ["variant", "dp", "np", "steps", "tsim_s", "particle_steps_per_s", "threads", "load_before",
+                "load_after", *[c for c in case.errors if c in d], "order", "disk_MB", "status"]
+        lines += [f"### {case.name}", "", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+        for _, r in d.iterrows():
+            lines.append("| " + " | ".join(_fmt(r.get(c)) for c in cols) + " |")
+        ref = reference_front(case)
+        lines += ["", "DualSPHysics 5.4 (perf-reference.md, 2 threads, quiet machine): "
+                  + ", ".join(f"dp {r.dp:g}: {r.tsim_s:g} s, {case.errors[0]} {r.error:.3g}"
+                              for r in ref.itertuples()), ""]
+    (HERE / "results.md").write_text("\n".join(lines) + "\n")
+    return df
+
+
+def _fmt(v) -> str:
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return ""
+    if isinstance(v, float):
+        return f"{v:.4g}" if abs(v) < 1e5 else f"{v:,.0f}"
+    return str(v)
+
+
+def draw(df: pd.DataFrame) -> None:
+    """Log-log run time against error per case, each variant a line, DualSPHysics's front beside."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(CASES), figsize=(6 * len(CASES), 4.8))
+    for ax, case in zip(np.atleast_1d(axes), CASES.values()):
+        col = case.errors[0]
+        d = df[(df["case"] == case.name) & (df["status"] == "ok")]
+        for variant, g in d.groupby("variant"):
+            ax.loglog(g["tsim_s"], g[col], "o-", label=f"pydsph {variant}")
+            for r in g.itertuples():
+                ax.annotate(f"{r.dp:g}", (r.tsim_s, getattr(r, col)), fontsize=7,
+                            xytext=(3, 3), textcoords="offset points")
+        ref = reference_front(case)
+        ax.loglog(ref["tsim_s"], ref["error"], "ks--", label="DualSPHysics 5.4 (2 threads)")
+        ax.loglog(ref["tsim_s"], ref["error"] / 2, "k:", lw=1, label="target: half its error")
+        for r in ref.itertuples():
+            ax.annotate(f"{r.dp:g}", (r.tsim_s, r.error), fontsize=7, xytext=(3, -9),
+                        textcoords="offset points")
+        ax.set_xlabel("solver run time [s] (dp labelled)")
+        ax.set_ylabel({"mean_dev_cw": "mean |C_S - C_S,CW| / C_S,CW, 0.1 <= vt/r <= 1",
+                       "rms_err_D": "RMS error of penetration / D"}[col])
+        ax.set_title({"cylinder": "cylinder forced entry 5 m/s", "fall": "HB free fall"}[case.name])
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(HERE / "time_vs_error.png", dpi=120)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--cases", default="cylinder,fall")
+    ap.add_argument("--dp", default="0.02,0.014,0.01,0.005", help="comma list of dp [m]")
+    ap.add_argument("--variants", default=",".join(VARIANTS))
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--timeout", type=float, default=3600, help="wall-clock limit of each step [s]")
+    ap.add_argument("--workdir", type=Path, default=pipeline.REPO / "build" / "time_vs_error")
+    ap.add_argument("--redo", action="store_true", help="run again even where a result exists")
+    ap.add_argument("--table-only", action="store_true",
+                    help="no new runs: table and figure of the results found")
+    a = ap.parse_args(argv)
+    if not a.table_only:
+        for name in a.cases.split(","):
+            for dp in sorted((float(s) for s in a.dp.split(",")), reverse=True):
+                for variant in a.variants.split(","):
+                    r = run_one(CASES[name], variant, dp, a.workdir, a.threads, a.timeout, a.redo)
+                    print(f"{name} {variant} dp {dp:g}: {r['status']}, "
+                          f"{r.get('tsim_s', math.nan):.1f} s, {CASES[name].errors[0]} "
+                          f"{r.get(CASES[name].errors[0], math.nan):.4g}", flush=True)
+    rows = [json.loads(f.read_text()) for f in sorted(a.workdir.glob("*/*/result.json"))]
+    if rows:
+        draw(write_table(rows))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
