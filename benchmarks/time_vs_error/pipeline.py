@@ -4,7 +4,7 @@ Shared by ``benchmarks/time_vs_error/run.py`` and ``benchmarks/stress/run.py``:
 
 * :func:`run_step` runs one executable under a wall-clock limit (its whole process group is
   killed when the limit is reached, so a hanging solver never blocks the batch), its console output
-  kept in ``<run>/logs/<step>.log``;
+  kept in ``<run>/logs/<step>.log``; :func:`run_steps` a pipeline of them, skipping finished steps;
 * :func:`run_info` reads the solver's ``Run.csv`` (steps, runtime, particles, exclusions);
 * :func:`nonfinite_outputs` lists every NaN/inf value in the Part files and CSVs of a run;
 * :func:`disk_usage` is ``du`` of a run folder; :func:`load` the machine's other load.
@@ -51,6 +51,11 @@ class StepResult:
     def timed_out(self) -> bool:
         return self.rc is None
 
+    @property
+    def failure(self) -> str:
+        """'timeout: ...' or 'exit <rc>: <last line of its output>'."""
+        return f"{'timeout' if self.timed_out else f'exit {self.rc}'}: {self.last_line}"
+
 
 def run_step(name: str, cmd: list[str], folder: Path, timeout_s: float,
              env: dict[str, str] | None = None) -> StepResult:
@@ -80,6 +85,26 @@ def run_step(name: str, cmd: list[str], folder: Path, timeout_s: float,
     if rc is None:
         last = f"killed after {timeout_s:g} s wall time (last output: {last!r})"
     return StepResult(name, rc, wall, last)
+
+
+def run_steps(steps: list[tuple[str, list[str]]], folder: Path, timeout_s: float,
+              redo: bool = False) -> StepResult:
+    """Run ``(name, cmd)`` steps in order until one fails; a step that succeeded before (its
+    ``logs/<name>.done``) is skipped unless ``redo``, and every later step is then run again.
+
+    Returns the failing step's result, or the last one's.
+    """
+    res = StepResult("none", 0, 0.0, "")
+    for name, cmd in steps:
+        stamp = folder / "logs" / f"{name}.done"
+        if stamp.exists() and not redo:
+            continue
+        redo = True      # what follows a redone step uses its new output
+        res = run_step(name, cmd, folder, timeout_s)
+        if not res.ok:
+            return res
+        stamp.write_text(f"{res.wall_s:.3f} s\n")
+    return res
 
 
 def run_info(folder: Path) -> dict[str, float]:

@@ -15,8 +15,9 @@ from ComputeForces on Part files written every ``CYLINDER_TOUT`` (the solver has
 gauge yet; the analysis takes ``GaugesForce_Cylinder.csv`` instead as soon as the solver writes it).
 
 Variants (:data:`VARIANTS`) change the solver through its command-line options or the case constants.
-Every run lives in ``<workdir>/<case>/<variant>_dp<dp>/`` and leaves ``result.json``: a run with a
-result is not redone (``--redo`` forces it). The table of every result found is written to
+Every run lives in ``<workdir>/<case>/<variant>_dp<dp>/`` and leaves ``result.json``; a finished step
+(gencase, solver, post tool) is not redone, and a run with a good result not at all (``--redo``
+forces both). The table of every result found is written to
 ``results.csv`` / ``results.md`` and the figure to ``time_vs_error.png`` beside this script.
 
 Usage::
@@ -142,7 +143,9 @@ def run_one(case: Case, variant: str, dp: float, workdir: Path, threads: int, ti
     folder = run_folder(workdir, case, variant, dp)
     result_file = folder / "result.json"
     if result_file.exists() and not redo:
-        return json.loads(result_file.read_text())
+        row = json.loads(result_file.read_text())
+        if row["status"] == "ok":
+            return row
     folder.mkdir(parents=True, exist_ok=True)
     var = VARIANTS[variant]
     row: dict = {"case": case.name, "variant": variant, "dp": dp, "threads": threads,
@@ -161,13 +164,8 @@ def run_one(case: Case, variant: str, dp: float, workdir: Path, threads: int, ti
     else:
         steps.append(("floatinginfo", [pipeline.tool("floatinginfo"), "-dirdata", str(folder / "data"),
                                        "-savemotion:0", "-savedata", str(folder / "csv" / "FloatingMotion")]))
-    row["status"] = "ok"
-    for name, cmd in steps:
-        res = pipeline.run_step(name, cmd, folder, timeout_s)
-        row[f"{name}_wall_s"] = res.wall_s
-        if not res.ok:
-            row["status"] = f"{name} {'timeout' if res.timed_out else f'exit {res.rc}'}: {res.last_line}"
-            break
+    res = pipeline.run_steps(steps, folder, timeout_s, redo)
+    row["status"] = "ok" if res.ok else f"{res.name} {res.failure}"
     row["load_after"] = pipeline.load()
     if (folder / "Run.csv").exists():
         info = pipeline.run_info(folder)
