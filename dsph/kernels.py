@@ -32,6 +32,12 @@ _C15 = np.float32(1.5)
 _TENSIL_POS = np.float32(0.01)
 _TENSIL_NEG = np.float32(-0.2)
 
+#: ``Kernel`` execution parameter: 1 cubic spline, 2 Wendland (solver-numerics §1.5).
+KERNEL_CUBIC = 1
+KERNEL_WENDLAND = 2
+#: Pairs are kept for ``KERNEL_R2_MIN <= r^2 <= (2h)^2``; below is the particle itself (§1.3).
+KERNEL_R2_MIN = 1e-18
+
 #: Coded Wendland constants alpha_D h^dim and beta_D h^(dim+2) (truncations of 7/(4 pi), 21/(16 pi)
 #: and -5 alpha).
 WENDLAND_AWEN = {2: 0.557, 3: 0.41778}

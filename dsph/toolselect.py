@@ -10,11 +10,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from dsph.constants import BLOCK_KINDS, TYPE_CODE
 from dsph.errors import DsphError
 from dsph.toolargs import Option, parse_int_list, parse_plus_minus
 
-TYPE_CODES = {"fixed": 0, "moving": 1, "floating": 2, "fluid": 3}
-TYPE_NAMES = list(TYPE_CODES)
+TYPE_NAMES = list(BLOCK_KINDS)
 _TYPE_GROUPS = {"bound": ["fixed", "moving", "floating"]}
 
 
@@ -64,7 +64,7 @@ class ParticleFilter:
         if missing:
             raise DsphError(f"mk {', '.join(map(str, missing))} does not exist; the case has mk "
                             f"{', '.join(map(str, sorted(mk_types)))}", element="-onlymk")
-        codes = {TYPE_CODES[t] for t in self.types}
+        codes = {TYPE_CODE[t] for t in self.types}
         if not any(mk_types[int(m)] in codes for m in self.mks):
             raise DsphError(f"no mk of {', '.join(map(str, self.mks))} has a type of "
                             f"-onlytype ({', '.join(self.types)}): nothing could be selected",
@@ -73,7 +73,7 @@ class ParticleFilter:
     def mask(self, idp: np.ndarray, ptype: np.ndarray, mk: np.ndarray, pos: np.ndarray,
              vel: np.ndarray) -> np.ndarray:
         """Boolean array: True for the particles kept (one entry per particle)."""
-        keep = np.isin(ptype, [TYPE_CODES[t] for t in self.types])
+        keep = np.isin(ptype, [TYPE_CODE[t] for t in self.types])
         if self.mks is not None:
             keep &= np.isin(mk, self.mks)
         if self.ids is not None:

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dsph.eos import tait_pressure
 from dsph.toolargs import Option, parse_plus_minus
 
 
@@ -60,16 +61,6 @@ def parse_vars(opt: Option, current: list[str]) -> list[str]:
     return parse_plus_minus(opt, list(VARIABLES), current)
 
 
-def pressure(rhop: np.ndarray, b: float, rhop0: float, gamma: float) -> np.ndarray:
-    """Tait equation of state, :math:`p = B\\,[(\\rho/\\rho_0)^\\gamma - 1]` (spec §6, §1.4 numerics).
-
-    Evaluated in double and stored as float32: that is what the real PartVTK and MeasureTool
-    print (a float32 evaluation differs by up to 2e-5 relative, from the cancellation in -1).
-    """
-    r = np.asarray(rhop, dtype=np.float64) / float(rhop0)
-    return (float(b) * (r ** float(gamma) - 1.0)).astype(np.float32)
-
-
 def particle_columns(part, ptype: np.ndarray, mk: np.ndarray | None, keep: np.ndarray,
                      keys: list[str]) -> dict[str, np.ndarray]:
     """The arrays of the variables ``keys`` for the particles ``keep`` of ``part``.
@@ -100,7 +91,7 @@ def particle_columns(part, ptype: np.ndarray, mk: np.ndarray | None, keep: np.nd
         elif k == "vol":
             out[k] = particle_mass(ptype[keep], head.massbound, head.massfluid) / rhop
         elif k == "press":
-            out[k] = pressure(rhop, head.b, head.rhop0, head.gamma)
+            out[k] = tait_pressure(rhop, head.b, head.rhop0, head.gamma)
         elif k == "type":
             out[k] = ptype[keep].astype(np.uint8)
         elif k == "mk":

@@ -31,7 +31,8 @@ from dsph import vtkio
 from dsph.toolargs import CommonOptions, OptionReader, parse_plus_minus, tool_main
 from dsph.tooldata import DataSource
 from dsph.toolselect import ParticleFilter
-from dsph.toolvars import particle_mass, pressure
+from dsph.eos import tait_pressure
+from dsph.toolvars import particle_mass
 
 PROG = "measuretool"
 
@@ -170,7 +171,7 @@ def _measure_part(run: _Run, k: int, path: Path, blocks, tracker: Tracker | None
     src = {"vel.x": vel[:, 0], "vel.y": vel[:, 1], "vel.z": vel[:, 2], "rhop": rhop, "mass": mass,
            "vol": vol}
     if "press" in needed:
-        src["press"] = pressure(rhop, head.b, head.rhop0, head.gamma)
+        src["press"] = tait_pressure(rhop, head.b, head.rhop0, head.gamma)
     points = _points_of_part(cfg, k, tracker, part, ptype, mk)
     pos = part.pos[keep]
     cells = build_cell_list(pos, run.kernel.dim, size=float(run.kernel.kernel_size))

@@ -23,17 +23,17 @@ from dsph.cells import build_cell_list
 from dsph.constants import TYPE_FLOATING, TYPE_FLUID
 from dsph.errors import DsphError, cli_entry
 from dsph.files import read_float_info, read_part
-from dsph.kernels import KernelConstants
+from dsph.kernels import KERNEL_WENDLAND, KernelConstants
 from measuretool.csvout import force_header, force_row
-from measuretool.forces import (KERNEL_WENDLAND, VISCO_ARTIFICIAL, VISCO_LAMINAR,
-                                ForceModel, boundary_acceleration, total_force)
+from measuretool.forces import VISCO_ARTIFICIAL, VISCO_LAMINAR, ForceModel, boundary_acceleration, total_force
 from measuretool.slamming import Scaling, contact_time
 from measuretool.support import interaction_kernel
 from dsph import vtkio
 from dsph.toolargs import CommonOptions, Option, OptionReader, tool_main
 from dsph.tooldata import DataSource
 from dsph.toolselect import ParticleFilter
-from dsph.toolvars import particle_mass, pressure
+from dsph.eos import sound_speed, tait_pressure
+from dsph.toolvars import particle_mass
 
 PROG = "computeforces"
 
@@ -160,8 +160,8 @@ def _setup(cfg: Config, first, ptype: np.ndarray, sel: np.ndarray, mk) -> _Setup
     gravity = cfg.gravity if cfg.gravity is not None else (
         np.array(head.gravity, dtype=np.float32) if head is not None
         else np.array(xml.constants.gravity if xml is not None else (0, 0, -9.81), dtype=np.float32))
-    b, rhop0, gamma = (float(np.float32(x)) for x in (first.head.b, first.head.rhop0, first.head.gamma))
-    cs0 = float(np.sqrt(gamma * b / rhop0))
+    # ComputeForces holds B, rhop0 and gamma as float32 and takes the root in double.
+    cs0 = sound_speed(*(np.float32(x) for x in (first.head.b, first.head.rhop0, first.head.gamma)))
     types = set(np.unique(ptype[sel]).tolist())
     floating_mass = None
     massp = float(np.float32(first.head.massbound))
@@ -217,7 +217,7 @@ def run_parts(cfg: Config) -> None:
                 swl = float(part.pos[fl, 2].max()) if fl.any() else None
         fluid = ptype == TYPE_FLUID
         h = part.head
-        press = pressure(part.rhop, h.b, h.rhop0, h.gamma)
+        press = tait_pressure(part.rhop, h.b, h.rhop0, h.gamma)
         cl = build_cell_list(part.pos[fluid], setup.dim, size=float(setup.kernel.kernel_size))
         ace = boundary_acceleration(part.pos[sel], part.vel[sel], part.rhop[sel], press[sel], cl,
                                     part.pos[fluid], part.vel[fluid], part.rhop[fluid], press[fluid],

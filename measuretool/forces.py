@@ -29,14 +29,12 @@ import numpy as np
 from numba import njit, prange
 
 from dsph.cells import CellList, block_bounds, cell_of_point, row_range
-from dsph.kernels import KernelConstants, cubic_fac, cubic_tensil, wendland_fac
+from dsph.kernels import (KERNEL_CUBIC, KERNEL_R2_MIN, KernelConstants, cubic_fac, cubic_tensil,
+                          wendland_fac)
 
-# Pairs closer than this are the particle itself (solver-numerics §1.3: 1e-18 <= r^2 <= 4h^2).
-KERNEL_R2_MIN = 1e-18
+# ViscoTreatment codes (solver-numerics §1.5).
 VISCO_ARTIFICIAL = 1
 VISCO_LAMINAR = 3
-KERNEL_CUBIC = 1
-KERNEL_WENDLAND = 2
 
 
 @dataclass(frozen=True)

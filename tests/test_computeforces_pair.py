@@ -5,9 +5,8 @@ import numpy as np
 import pytest
 
 from dsph.cells import build_cell_list
-from dsph.kernels import KernelConstants
-from measuretool.forces import (KERNEL_CUBIC, KERNEL_WENDLAND, VISCO_ARTIFICIAL, VISCO_LAMINAR,
-                                ForceModel, boundary_acceleration)
+from dsph.kernels import KERNEL_CUBIC, KERNEL_WENDLAND, KernelConstants
+from measuretool.forces import VISCO_ARTIFICIAL, VISCO_LAMINAR, ForceModel, boundary_acceleration
 
 H, DIM = 0.02, 2
 RA, RB = 1002.0, 1010.0
