@@ -272,15 +272,23 @@ def test_dambreak_post_on_real_gauges(tmp_path):
     for name in ("GaugesSWL_Swl_z003.csv", "GaugesSWL_Swl_x02.csv"):
         (run / name).write_bytes((FIXTURES / "solver" / "dambreak_2d" / name).read_bytes())
     (run / "csv").mkdir()
-    (run / "csv" / "Elevation_Elevation.csv").write_bytes(
-        (FIXTURES / "tools" / "dambreak_2d" / "Elevation_Elevation.csv").read_bytes())
-    df, p = analysis.dam_tip(run)
-    assert df["Z"].iloc[0] == pytest.approx(1.01246) and df["T"].iloc[0] == 0
-    assert df["T"].iloc[1] == pytest.approx(0.005051 * math.sqrt(2 * 9.81))
+    for f in [FIXTURES / "tools" / "dambreak_2d" / "Elevation_Elevation.csv",
+              *sorted((FIXTURES / "tools" / "dambreak_2d").glob("PartToe_000?.csv"))]:
+        (run / "csv" / f.name).write_bytes(f.read_bytes())
+    fronts, p = analysis.dam_fronts(run)
+    (gauge, g_name), (toe, t_name) = fronts
+    assert g_name.startswith("SWL") and t_name.startswith("PartVTK")
+    assert gauge["Z"].iloc[0] == pytest.approx(1.01246) and gauge["T"].iloc[0] == 0
+    assert gauge["T"].iloc[1] == pytest.approx(0.005051 * math.sqrt(2 * 9.81))
+    assert len(toe) == 5 and toe["time"].iloc[2] == pytest.approx(0.100009)
+    # two independent real DualSPHysics measures of the front (dp 0.02) agree within 3 dp
+    np.testing.assert_allclose(toe["x_tip"], np.interp(toe["time"], gauge["time"], gauge["x_tip"]), atol=0.06)
     out = subprocess.run([PY, str(EXAMPLES / "05_dambreak_2d" / "post.py"), "run", str(run)],
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
-    assert is_png(run / "damtip.png") and (run / "damtip.csv").is_file()
+    assert is_png(run / "damtip.png")
+    table = pd.read_csv(run / "damtip.csv", comment="#")
+    assert set(table["source"]) == {g_name, t_name}
 
 
 def test_without_gauge_file_the_computeforces_csv_is_used(tmp_path):

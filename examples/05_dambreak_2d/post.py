@@ -4,7 +4,8 @@
                           height at x = 0.2 m of the first run (SWL gauge and MeasureTool):
                           <first OUT>/damtip.png, <first OUT>/damtip.csv
 
-Front = position found by the in-run SWL gauge Swl_z003 along z = 0.03 m; Z = x/L, T = t sqrt(2g/L),
+Front = position found by the in-run SWL gauge Swl_z003 along z = 0.03 m, and the foremost fluid
+particle of PartVTK's near-bottom selection (csv/PartToe_NNNN.csv); Z = x/L, T = t sqrt(2g/L),
 L = 1 m (column width).
 """
 from __future__ import annotations
@@ -12,6 +13,8 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+
+import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from common import analysis, plots  # noqa: E402
@@ -27,13 +30,13 @@ def main(argv: list[str]) -> int:
 
     runs = []
     for out in a.outs:
-        df, p = analysis.dam_tip(out)
-        runs.append((df, p, analysis.label(p, ("dp",))))
+        fronts, p = analysis.dam_fronts(out)
+        runs.append((fronts, p, analysis.label(p, ("dp",))))
     first = Path(a.outs[0])
     print(plots.dam_tip(runs, first / "damtip.png", analysis.dam_column(first)))
-    print(plots.save_table(runs[0][0], first / "damtip.csv",
-                           ["surge front from the SWL gauge Swl_z003 (z = 0.03 m);"
-                            " T = t sqrt(2g/L), Z = x/L"]))
+    table = pd.concat([df.assign(source=source) for df, source in runs[0][0]], ignore_index=True)
+    print(plots.save_table(table, first / "damtip.csv", ["surge front x_tip (m) by source; T = t sqrt(2g/L),"
+                                                         " Z = x_tip/L, L = column width"]))
     return 0
 
 

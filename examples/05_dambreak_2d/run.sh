@@ -7,7 +7,7 @@
 #   DP and TMAX override their presets; --outdir prints the folder
 # Executables: GENCASE DUALSPHYSICS PARTVTK MEASURETOOL; PYTHON for post.py.
 # Output: out/dp<DP>_t<TMAX>/ (or OUT=...): Case.*, Run.out, data/, GaugesSWL_*.csv,
-# particles/*.vtk, csv/Elevation_Elevation.csv, damtip.png, damtip.csv.
+# particles/*.vtk, csv/PartToe_*.csv, csv/Elevation_Elevation.csv, damtip.png, damtip.csv.
 set -euo pipefail
 source "$(dirname "$0")/../common/run_common.sh" "$@"
 
@@ -21,6 +21,10 @@ step setvars "$PYTHON" "$common_dir/setvars.py" \
 step gencase "$GENCASE" "$OUT/DambreakVal2D_Def" "$OUT/Case" -save:all -dp:"$DP"
 step dualsphysics "$DUALSPHYSICS" "$OUT/Case" "$OUT" -svres $(solver_options)
 step partvtk-fluid "$PARTVTK" -dirdata "$OUT/data" -savevtk "$OUT/particles/PartFluid" -onlytype:-all,+fluid
+# fluid near the bottom (z <= 0.3 m, as the fixture's PartToe): its foremost particle is the surge front
+# at every PART (at coarse dp the front rides a few dp above the DBC bottom)
+step partvtk-toe "$PARTVTK" -dirdata "$OUT/data" -savecsv "$OUT/csv/PartToe" -onlypos:-1:-1:-1:5:1:0.3 \
+    -onlytype:-all,+fluid
 step measuretool "$MEASURETOOL" -dirdata "$OUT/data" -points "$case_dir/elev.txt" -onlytype:-all,+fluid \
     -elevation -savecsv "$OUT/csv/Elevation"
 step post "$PYTHON" "$case_dir/post.py" run "$OUT"

@@ -163,28 +163,49 @@ def fall_summary(df: pd.DataFrame, p: dict) -> dict:
             "run": Path(p["run"]).name}
 
 
-def dam_tip(run: str | Path, gauge: str = "Swl_z003") -> tuple[pd.DataFrame, dict]:
-    """Surge front x/L against t*sqrt(2g/L) from the SWL gauge along z = 0.03 m (L = column width)."""
+def dam_fronts(run: str | Path, gauge: str = "Swl_z003", toe: str = "PartToe") -> tuple[list, dict]:
+    """Surge front x/L against t*sqrt(2g/L) (L = column width) from each source the run has:
+    the in-run SWL gauge along z = 0.03 m (every ``computedt``) and the foremost fluid particle of
+    PartVTK's near-bottom selection ``csv/<toe>_NNNN.csv`` (every PART).
+
+    Returns a list of (DataFrame with ``time``, ``x_tip``, ``T``, ``Z``; source name) and the run
+    parameters.
+    """
+    run = Path(run)
     p = run_params(run)
-    g = casedata.read_gauge(Path(run) / f"GaugesSWL_{gauge}.csv")
-    length = p["colL"]
-    df = pd.DataFrame({"time": g["time"], "x_tip": g["swlx"]})
-    df["T"] = df["time"] * math.sqrt(2 * abs(p["gravity_z"]) / length)
-    df["Z"] = df["x_tip"] / length
-    return df, p
+    fronts = []
+    if (run / f"GaugesSWL_{gauge}.csv").exists():
+        g = casedata.read_gauge(run / f"GaugesSWL_{gauge}.csv")
+        fronts.append((pd.DataFrame({"time": g["time"], "x_tip": g["swlx"]}), "SWL gauge z = 0.03 m"))
+    parts = sorted((run / "csv").glob(f"{toe}_[0-9]*.csv"))
+    if parts:
+        rows = []
+        for f in parts:
+            t, df = casedata.read_partvtk_csv(f)
+            rows.append((t, df["Pos.x"].max() if len(df) else math.nan))
+        fronts.append((pd.DataFrame(rows, columns=["time", "x_tip"]), "PartVTK foremost particle"))
+    if not fronts:
+        raise FileNotFoundError(f"{run}: neither GaugesSWL_{gauge}.csv nor csv/{toe}_NNNN.csv")
+    scale = math.sqrt(2 * abs(p["gravity_z"]) / p["colL"])
+    for df, _ in fronts:
+        df["T"] = df["time"] * scale
+        df["Z"] = df["x_tip"] / p["colL"]
+    return fronts, p
 
 
 def dam_column(run: str | Path, gauge: str = "Swl_x02") -> pd.DataFrame:
     """Water height at x = 0.2 m by the in-run SWL gauge and by MeasureTool -elevation (column 0).
 
-    Columns ``time``, ``h_gauge`` and, where ``csv/Elevation_Elevation.csv`` exists, ``time_mt``,
-    ``h_measuretool`` (NaN-padded: the two tools sample at different times).
+    Columns ``time``, ``h_gauge`` (where the gauge file exists) and ``time_mt``, ``h_measuretool``
+    (where ``csv/Elevation_Elevation.csv`` exists), NaN-padded: the two sample at different times.
     """
-    g = casedata.read_gauge(Path(run) / f"GaugesSWL_{gauge}.csv")
-    out = pd.DataFrame({"time": g["time"], "h_gauge": g["swlz"]})
-    mt_file = Path(run) / "csv" / "Elevation_Elevation.csv"
+    run = Path(run)
+    cols = []
+    if (run / f"GaugesSWL_{gauge}.csv").exists():
+        g = casedata.read_gauge(run / f"GaugesSWL_{gauge}.csv")
+        cols.append(pd.DataFrame({"time": g["time"], "h_gauge": g["swlz"]}))
+    mt_file = run / "csv" / "Elevation_Elevation.csv"
     if mt_file.exists():
         mt = casedata.read_measuretool(mt_file)
-        mt_cols = pd.DataFrame({"time_mt": mt["Time"], "h_measuretool": mt["Elevation_0"]})
-        out = pd.concat([out, mt_cols], axis=1)
-    return out
+        cols.append(pd.DataFrame({"time_mt": mt["Time"], "h_measuretool": mt["Elevation_0"]}))
+    return pd.concat(cols, axis=1) if cols else pd.DataFrame()

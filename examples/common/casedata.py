@@ -2,7 +2,8 @@
 
 * ``Case.xml`` (GenCase output): ``<uservars>`` exported variables and ``<constants>``;
 * in-run gauge CSVs of the solver (``GaugesForce_<name>.csv``, ``GaugesSWL_<name>.csv``);
-* tool CSVs: ComputeForces, FloatingInfo ``<base>_mk<mk>.csv``, MeasureTool ``<base>_<Var>.csv``;
+* tool CSVs: ComputeForces, FloatingInfo ``<base>_mk<mk>.csv``, MeasureTool ``<base>_<Var>.csv``,
+  PartVTK ``<base>_NNNN.csv``;
 * reference CSVs in ``examples/common/ref/`` (copies of ``shared/refdata``, ``#`` header lines).
 
 All DualSPHysics CSVs are ``;``-separated with the unit in each header cell (``time [s]``); some
@@ -45,6 +46,14 @@ def read_measuretool(path: str | Path) -> pd.DataFrame:
     lines = Path(path).read_text().splitlines()
     start = next(i for i, line in enumerate(lines) if line.startswith("Part;"))
     return read_dsph_csv(io.StringIO("\n".join(lines[start:])))
+
+
+def read_partvtk_csv(path: str | Path) -> tuple[float, pd.DataFrame]:
+    """A PartVTK particle CSV: the PART time (line 2) and the particle table (header on line 4)."""
+    with open(path) as f:
+        f.readline()
+        time = float(f.readline().split(";")[0])
+    return time, read_dsph_csv(path, header_line=3)
 
 
 def read_case_xml(path: str | Path) -> dict[str, float]:

@@ -224,9 +224,10 @@ def penetration(runs: Sequence[Run], path: str | Path) -> Path:
     return save(fig, path)
 
 
-def dam_tip(runs: Sequence[Run], path: str | Path, column: pd.DataFrame | None = None) -> Path:
-    """Surge front Z = x/L against T = t sqrt(2g/L) with Koshizuka & Oka (1996); beside it the
-    water height at x = 0.2 m from the SWL gauge and from MeasureTool (``analysis.dam_column``)."""
+def dam_tip(runs: Sequence[tuple[list, dict, str]], path: str | Path, column: pd.DataFrame) -> Path:
+    """Surge front Z = x/L against T = t sqrt(2g/L) with Koshizuka & Oka (1996), every source of
+    every run (``analysis.dam_fronts``); beside it the water height at x = 0.2 m from the SWL
+    gauge and from MeasureTool (``analysis.dam_column``)."""
     ko_d = casedata.read_ref("koshizuka_oka_1996_damtip_dualsphysics")
     ko_p = casedata.read_ref("koshizuka_oka_1996_damtip_pysph")
     fig, (ax, ax_h) = plt.subplots(1, 2, figsize=(12, 4.5))
@@ -234,19 +235,23 @@ def dam_tip(runs: Sequence[Run], path: str | Path, column: pd.DataFrame | None =
             label="Koshizuka & Oka (DualSPHysics digit.)")
     ax.plot(ko_p["T_t_sqrt_2g_over_L"], ko_p["Z_x_over_L"], "k^", mfc="none",
             label="Koshizuka & Oka (PySPH digit.)")
-    for k, (df, p, lab) in enumerate(runs):
-        ax.plot(df["T"], df["Z"], "-", color=f"C{k % 10}", label=lab)
+    k = 0
+    for fronts, p, lab in runs:
+        for df, source in fronts:
+            ax.plot(df["T"], df["Z"], "-" if source.startswith("SWL") else "o--", ms=3, color=f"C{k % 10}",
+                    label=f"{lab}, {source}")
+            k += 1
     ax.set_xlabel("T = t sqrt(2g/L)")
     ax.set_ylabel("Z = x_front / L")
     ax.legend(fontsize=7)
-    if column is not None:
+    if "h_gauge" in column:
         ax_h.plot(column["time"], column["h_gauge"], "-", label="SWL gauge Swl_x02 (in-run)")
-        if "h_measuretool" in column:
-            ax_h.plot(column["time_mt"], column["h_measuretool"], "o", ms=3, mfc="none",
-                      label="MeasureTool -elevation (PARTs)")
-        ax_h.legend(fontsize=7)
+    if "h_measuretool" in column:
+        ax_h.plot(column["time_mt"], column["h_measuretool"], "o", ms=3, mfc="none",
+                  label="MeasureTool -elevation (PARTs)")
+    ax_h.legend(fontsize=7)
     ax_h.set_xlabel("t (s)")
     ax_h.set_ylabel("water height at x = 0.2 m (m)")
     fig.tight_layout(rect=(0, 0.03, 1, 1))
-    _method_note(fig, "raw SWL gauge along z = 0.03 m (front) and along x = 0.2 m (height)")
+    _method_note(fig, "raw values; L = column width")
     return save(fig, path)
