@@ -32,17 +32,15 @@ from dsph.toolargs import CommonOptions, OptionReader, parse_plus_minus, tool_ma
 from dsph.tooldata import DataSource
 from dsph.toolselect import ParticleFilter
 from dsph.eos import tait_pressure
-from dsph.toolvars import particle_mass
+from dsph.toolvars import VARIABLES, particle_mass
 
 PROG = "measuretool"
 
 # -vars key -> (label, unit, components); output files <base>_<label>.csv, in this order.
-MVARS = {
-    "vel": ("Vel", "m/s", 3), "vel.x": ("Vel.x", "m/s", 1), "vel.y": ("Vel.y", "m/s", 1),
-    "vel.z": ("Vel.z", "m/s", 1), "vel.m": ("Vel.m", "m/s", 1), "rhop": ("Rhop", "kg/m^3", 1),
-    "press": ("Press", "Pa", 1), "mass": ("Mass", "kg", 1), "vol": ("Vol", "m^3", 1),
-    "kcorr": ("Kcorr", "-", 1),
-}
+# The particle variables are PartVTK's (dsph.toolvars); Kcorr is the kernel sum at the point.
+MVARS = {k: (VARIABLES[k].label, VARIABLES[k].unit, VARIABLES[k].ncomp)
+         for k in ("vel", "vel.x", "vel.y", "vel.z", "vel.m", "rhop", "press", "mass", "vol")}
+MVARS["kcorr"] = ("Kcorr", "-", 1)
 DEFAULT_VARS = ["vel", "rhop", "press"]
 # Columns of the particle value matrix that is interpolated.
 _SOURCES = ["vel.x", "vel.y", "vel.z", "rhop", "press", "mass", "vol"]
