@@ -1,0 +1,246 @@
+"""Stability stress suite of the pydsph solver: does every hard run finish, or stop with a clear message?
+
+Each run (:data:`RUNS`) goes through gencase and dualsphysics under a wall-clock limit, in
+``<workdir>/<name>/``. Afterwards the suite records, for every run:
+
+* how it ended: ``ok``, the solver's exit code and its last line (its diagnostic), or ``timeout``
+  (the process group is killed at the limit, so a hang never blocks the suite);
+* every NaN/inf written to an output (Part files, CSVs): there must be none, also after a failure;
+* particles excluded, DtMin hits, the largest fluid speed and the fluid density range of the last
+  Part file (what was exploding, and where, when a run fails);
+* for the still-water runs the three physical checks of :func:`still_water_checks`.
+
+A run with a ``result.json`` is not redone (``--redo``); ``results.md`` / ``results.csv`` beside this
+script list every result found. ``--only`` picks runs by name; ``--fine`` adds the fine runs
+meant for a quiet machine.
+
+Usage::
+
+    .venv/bin/python benchmarks/stress/run.py [--only still_water,dambreak] [--fine] [--threads 1]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parents[1]))
+
+from benchmarks.time_vs_error import pipeline  # noqa: E402
+from examples.common import casedata, setvars  # noqa: E402
+
+EXAMPLES = pipeline.REPO / "examples"
+STILL = HERE / "cases" / "StillWater2D_Def.xml"
+ENTRY = EXAMPLES / "01_cylinder_entry_2d" / "CylinderEntry2D_Def.xml"
+WEDGE = EXAMPLES / "03_wedge_entry_2d" / "WedgeEntry2D_Def.xml"
+DAMBREAK = EXAMPLES / "05_dambreak_2d" / "DambreakVal2D_Def.xml"
+#: the still-water tolerances of the brief: spurious speed / sqrt(g H), bottom pressure / (rho0 g H) - 1
+STILL_SPEED_TOL = 0.02
+STILL_PRESSURE_TOL = 0.02
+
+
+@dataclass(frozen=True)
+class Run:
+    """One stress run: a Def file with its study variables set, a resolution, solver options."""
+
+    name: str
+    meaning: str
+    def_file: Path
+    values: dict[str, str]
+    dp: float
+    options: tuple[str, ...] = ()
+    timeout_s: float = 1200
+    fine: bool = False
+
+
+def _entry(v: float, coefh: float = 1.2, coefsound: float = 20) -> dict[str, str]:
+    return {"vEntry": f"{v:g}", "tankL": "2.0", "depth": "0.5", "constantsdef.coefh": f"{coefh:g}",
+            "constantsdef.coefsound": f"{coefsound:g}", "constantsdef.speedsystem": f"{v:g}"}
+
+
+RUNS = [
+    Run("still_water", "still water 0.8 x 0.4 m, 10 s, Symplectic", STILL, {}, 0.025),
+    Run("still_water_verlet", "still water 0.8 x 0.4 m, 10 s, Verlet (the long Verlet run)", STILL, {}, 0.025,
+        ("-verlet",)),
+    Run("entry_v20", "cylinder entry at 20 m/s (c0 400 m/s)", ENTRY, _entry(20), 0.02),
+    Run("wedge_v20", "30 deg wedge entry at 20 m/s", WEDGE,
+        {"vEntry": "20", "tankL": "2.0", "depth": "0.5", "constantsdef.speedsystem": "20"}, 0.02),
+    Run("entry_coefh0.85", "cylinder 5 m/s, coefh 0.85", ENTRY, _entry(5, coefh=0.85), 0.02),
+    Run("entry_coefsound10", "cylinder 5 m/s, coefsound 10 (c0 50 m/s)", ENTRY, _entry(5, coefsound=10),
+        0.02),
+    Run("entry_coefsound40", "cylinder 5 m/s, coefsound 40 (c0 200 m/s)", ENTRY, _entry(5, coefsound=40),
+        0.02),
+    Run("entry_dp0.08", "cylinder 5 m/s, dp 0.08 (r = 1.25 dp)", ENTRY, _entry(5), 0.08),
+    Run("entry_dp0.05", "cylinder 5 m/s, dp 0.05 (r = 2 dp)", ENTRY, _entry(5), 0.05),
+    Run("entry_dp0.01", "cylinder 5 m/s, dp 0.01", ENTRY, _entry(5), 0.01, fine=True),
+    Run("entry_dp0.005", "cylinder 5 m/s, dp 0.005", ENTRY, _entry(5), 0.005, timeout_s=3000, fine=True),
+    Run("dambreak", "dam break 1 x 2 m column, 4 m tank, to 2 s (wall impact ~0.8 s, run-up)", DAMBREAK,
+        {"tMax": "2.0"}, 0.04),
+    Run("dambreak_dp0.02", "dam break as above, dp 0.02", DAMBREAK, {"tMax": "2.0"}, 0.02, fine=True),
+]
+
+
+def last_part_state(folder: Path) -> dict[str, float]:
+    """Time, largest fluid speed (and where), fluid density range of the last Part file written."""
+    from dsph.files import read_part
+
+    parts = sorted((folder / "data").glob("Part_*.bi4"))
+    if not parts:
+        return {}
+    d = read_part(parts[-1])
+    fluid = d.ptype == 3
+    speed = np.linalg.norm(d.vel[fluid], axis=1)
+    out = {"last_part": parts[-1].name, "last_part_time_s": d.time}
+    if speed.size:
+        k = int(np.nanargmax(speed)) if np.isfinite(speed).any() else 0
+        out |= {"fluid_vmax": float(speed[k]), "fluid_vmax_x": float(d.pos[fluid][k, 0]),
+                "fluid_vmax_z": float(d.pos[fluid][k, 2]),
+                "fluid_rho_min": float(np.nanmin(d.rhop[fluid])),
+                "fluid_rho_max": float(np.nanmax(d.rhop[fluid]))}
+    return out
+
+
+def still_water_checks(folder: Path) -> dict[str, float]:
+    r"""The still-water checks on every Part file after t = 0.
+
+    * ``speed_ratio``: largest fluid speed of all parts / :math:`\sqrt{g H}` (must stay below 2 %);
+    * ``bottom_pressure_ratio``: pressure at z = 0 / :math:`\rho_0 g H` - 1 (within 2 %) in the last part,
+      from a least-squares line p(z) through the fluid of the middle half of the tank below its top
+      two rows; pressure by Tait, :math:`p = B((\rho/\rho_0)^\gamma - 1)` (solver-numerics.md);
+      ``bottom_pressure_ratio0`` is the same of Part_0000 (GenCase's hydrostatic initial state, a
+      check of the measure itself);
+    * ``parts_out`` comes from Run.csv (must be 0).
+    """
+    from dsph.files import read_part
+
+    c = casedata.read_case_xml(folder / "Case.xml")
+    g, depth, length, dp = abs(c["gravity_z"]), c["depth"], c["tankL"], c["dp"]
+    parts = sorted((folder / "data").glob("Part_*.bi4"))
+
+    def bottom_ratio(d) -> float:
+        fluid = d.ptype == 3
+        x, z = d.pos[fluid, 0], d.pos[fluid, 2]
+        sel = (np.abs(x - length / 2) < length / 4) & (z < depth - 1.5 * dp)
+        p = c["b"] * ((d.rhop[fluid][sel].astype(float) / c["rhop0"]) ** c["gamma"] - 1.0)
+        slope, p0 = np.polyfit(z[sel], p, 1)
+        return float(p0 / (c["rhop0"] * g * depth) - 1.0)
+
+    speeds = []
+    for part in parts[1:]:
+        d = read_part(part)
+        speeds.append(float(np.max(np.linalg.norm(d.vel[d.ptype == 3], axis=1))))
+    first, last = read_part(parts[0]), read_part(parts[-1])
+    out = {"speed_ratio": max(speeds) / math.sqrt(g * depth) if speeds else math.nan,
+           "speed_ratio_last": speeds[-1] / math.sqrt(g * depth) if speeds else math.nan,
+           "bottom_pressure_ratio0": bottom_ratio(first), "bottom_pressure_ratio": bottom_ratio(last),
+           "final_time_s": last.time}
+    out["still_water_pass"] = bool(out["speed_ratio"] < STILL_SPEED_TOL
+                                   and abs(out["bottom_pressure_ratio"]) < STILL_PRESSURE_TOL)
+    return out
+
+
+def run_one(run: Run, workdir: Path, threads: int, redo: bool) -> dict:
+    """Gencase and solver of one stress run, then what it left behind; kept in ``result.json``."""
+    folder = workdir / run.name
+    result_file = folder / "result.json"
+    if result_file.exists() and not redo:
+        return json.loads(result_file.read_text())
+    folder.mkdir(parents=True, exist_ok=True)
+    row: dict = {"name": run.name, "meaning": run.meaning, "dp": run.dp, "options": " ".join(run.options),
+                 "threads": threads, "timeout_s": run.timeout_s,
+                 "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "load_before": pipeline.load()}
+    defname = run.def_file.stem
+    setvars.set_vars(run.def_file, folder / f"{defname}.xml", run.values)
+    steps = [("gencase", [pipeline.tool("gencase"), str(folder / defname), str(folder / "Case"),
+                          f"-dp:{run.dp:g}", "-save:-vtkcells,-vtkfreept"]),
+             ("dualsphysics", [pipeline.tool("dualsphysics"), str(folder / "Case"), str(folder), "-svres",
+                               f"-ompthreads:{threads}", *run.options])]
+    res = pipeline.run_steps(steps, folder, run.timeout_s, redo)
+    row["status"] = "ok" if res.ok else f"{res.name} {res.failure}"
+    row["load_after"] = pipeline.load()
+    if (folder / "Run.csv").exists():
+        info = pipeline.run_info(folder)
+        row |= {k: info[k] for k in ("np", "steps", "tsim_s", "physical_time_s", "parts_out")}
+    row["dtmin_hits"] = _dtmin_hits(folder / "Run.out")
+    row |= last_part_state(folder)
+    bad = pipeline.nonfinite_outputs(folder)
+    row["nonfinite_outputs"] = "; ".join(bad)
+    if res.ok and run.def_file == STILL:
+        row |= still_water_checks(folder)
+    row["disk_MB"] = pipeline.disk_usage(folder) / 1e6
+    result_file.write_text(json.dumps(row, indent=1))
+    return row
+
+
+def _dtmin_hits(run_out: Path) -> float:
+    if not run_out.exists():
+        return math.nan
+    m = re.search(r"DTs adjusted to DtMin\.*:\s*([\d,]+)", run_out.read_text())
+    return float(m.group(1).replace(",", "")) if m else math.nan
+
+
+COLUMNS = ["name", "meaning", "dp", "options", "np", "steps", "physical_time_s", "tsim_s", "threads",
+           "load_before", "status", "parts_out", "dtmin_hits", "nonfinite_outputs", "fluid_vmax",
+           "fluid_rho_min", "fluid_rho_max", "speed_ratio", "bottom_pressure_ratio0", "bottom_pressure_ratio",
+           "still_water_pass", "disk_MB"]
+
+
+def write_table(rows: list[dict]) -> pd.DataFrame:
+    """results.csv (every column) and results.md (:data:`COLUMNS`) beside this script, in RUNS order."""
+    order = {r.name: i for i, r in enumerate(RUNS)}
+    df = pd.DataFrame(rows)
+    df = df.iloc[np.argsort([order.get(n, len(order)) for n in df["name"]], kind="stable")]
+    df.to_csv(HERE / "results.csv", index=False, float_format="%.6g")
+    cols = [c for c in COLUMNS if c in df]
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for _, r in df.iterrows():
+        lines.append("| " + " | ".join(_fmt(r.get(c)) for c in cols) + " |")
+    (HERE / "results.md").write_text("\n".join(lines) + "\n")
+    return df
+
+
+def _fmt(v) -> str:
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return ""
+    if isinstance(v, float):
+        return f"{v:.4g}" if abs(v) < 1e5 else f"{v:,.0f}"
+    return str(v).replace("|", "/")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--only", default="", help="comma list of run names (default: all but the fine ones)")
+    ap.add_argument("--fine", action="store_true", help="also the fine runs (for a quiet machine)")
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--workdir", type=Path, default=pipeline.REPO / "build" / "stress")
+    ap.add_argument("--redo", action="store_true")
+    ap.add_argument("--table-only", action="store_true")
+    a = ap.parse_args(argv)
+    names = set(filter(None, a.only.split(",")))
+    unknown = names - {r.name for r in RUNS}
+    if unknown:
+        ap.error(f"unknown run(s): {', '.join(sorted(unknown))}")
+    if not a.table_only:
+        for run in RUNS:
+            if (names and run.name not in names) or (not names and run.fine and not a.fine):
+                continue
+            r = run_one(run, a.workdir, a.threads, a.redo)
+            print(f"{run.name}: {r['status']}; steps {r.get('steps', math.nan):g}, "
+                  f"non-finite outputs: {r['nonfinite_outputs'] or 'none'}", flush=True)
+    rows = [json.loads(f.read_text()) for f in sorted(a.workdir.glob("*/result.json"))]
+    if rows:
+        write_table(rows)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
