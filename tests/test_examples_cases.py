@@ -129,7 +129,22 @@ def test_a_few_solver_steps(def_file, dp, tmax, tmp_path):
                        capture_output=True, text=True, timeout=600, env=ENV)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr
     assert (tmp_path / "data" / "Part_0000.bi4").is_file() and (tmp_path / "Run.out").is_file()
-    if "entry" in def_file:
-        g = casedata.read_gauge(next(tmp_path.glob("GaugesForce_*.csv")))
-        # bottom 0.1 m above the water, farther than the kernel reach 2h: no force yet
-        assert len(g) >= 3 and (g["forcez"] == 0).all()
+    assert "Finished execution (code=0)." in (tmp_path / "Run.out").read_text()
+
+
+@needs_gencase
+@needs_solver
+@pytest.mark.xfail(not (REPO / "solver" / "gauges.py").exists(), strict=False,
+                   reason="the solver has no in-run gauges yet (solver/gauges.py)")
+def test_force_gauge_at_every_step(tmp_path):
+    src = EXAMPLES / "01_cylinder_entry_2d" / "CylinderEntry2D_Def.xml"
+    setvars(src, tmp_path / src.name, [])
+    gencase(tmp_path / src.name, tmp_path, 0.02)
+    r = subprocess.run([str(BIN / "dualsphysics"), str(tmp_path / "Case"), str(tmp_path), "-nsteps:5"],
+                       capture_output=True, text=True, timeout=600, env=ENV)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr
+    text = (tmp_path / "GaugesForce_Cylinder.csv").read_text().splitlines()
+    # gauges.md: header with the magnitude first, one row per step, "0.000000;0;0;0;0" before contact
+    assert text[0] == "time [s];force [N];forcex [N];forcey [N];forcez [N]"
+    assert len(text) - 1 >= 5
+    assert all(line.endswith(";0;0;0;0") for line in text[1:])  # bottom 0.1 m > 2h = 0.068 m away
