@@ -144,7 +144,7 @@ def nonfinite_outputs(folder: Path) -> list[str]:
             if n:
                 bad.append(f"{part.relative_to(folder)}: {field_name} ({n} values)")
     for csv in sorted([*folder.glob("*.csv"), *folder.glob("csv/*.csv")]):
-        df = pd.read_csv(csv, sep=";", comment=None, dtype=str, on_bad_lines="skip")
+        df = pd.read_csv(csv, sep=";", dtype=str, keep_default_na=False, on_bad_lines="skip")
         values = df.apply(pd.to_numeric, errors="coerce").to_numpy(dtype=float)
         n = int(np.isinf(values).sum())
         # a NaN from text like "nan" (not from an empty or non-numeric cell) is a written NaN
