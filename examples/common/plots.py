@@ -173,7 +173,8 @@ def wedge_time(runs: Sequence[Run], path: str | Path) -> Path:
     ax_raw.set_title("raw")
     ax_s.set_title("smoothed")
     ax_raw.legend(fontsize=6)
-    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    fig.suptitle(f"Wedge entry (force: {runs[0][1]['force_source']})")
+    fig.tight_layout(rect=(0, 0.03, 1, 0.97))
     _method_note(fig, "shaded: window of the mean C_w; " + smoothing.describe(width, "penetration/height"))
     return save(fig, path)
 
