@@ -24,6 +24,7 @@ from dsph.files import read_case_bi4, read_part
 from dsph.kernels import KernelConstants
 from solver import runlog
 from solver.config import RunConfig
+from solver.gauges import GaugeSystem
 from solver.options import RunOptions
 from solver.output import APP_NAME, DataWriter
 from solver.simulation import Simulation, SimulationAbort
@@ -136,6 +137,14 @@ def run(opts: RunOptions) -> int:
 
     compile_s = sim.compile()
     log(f"Compile (numba JIT or cache load) and first division: {compile_s:.3f} s")
+    gauges = GaugeSystem(case.special, case, cfg, str(xml_file))
+    for g in gauges.gauges:
+        tm = g.timing
+        log(f"Gauge '{g.name}': {g.kind}  compute {tm.cstart:g}-{tm.cend:g} dt:{tm.computedt:g}  "
+            f"output {'on' if tm.output else 'off'} {tm.ostart:g}-{tm.oend:g} dt:{tm.outputdt:g}")
+    for w in gauges.warnings:
+        log(f"*** WARNING: {w}")
+    gauges.measure(sim, first=True)
     tmax = float(params["TimeMax"])
     tout = float(params["TimeOut"])
     writer = DataWriter(dirdata, case, cfg, case_path.name, run_code, date0, head.case_pos_min,
@@ -198,6 +207,7 @@ def run(opts: RunOptions) -> int:
             writer.float_info(floatings, cp)
         state.update(last_wall=now, last_step=sim.nstep, dts=[], dtmodif=sim.dtstep.dtmodif,
                      nout=dict(sim.nout))
+        gauges.save(dirout)
         log.flush()
 
     if writer is not None and motion is not None:
@@ -216,6 +226,7 @@ def run(opts: RunOptions) -> int:
         while sim.time < tmax and (opts.nsteps is None or sim.nstep < opts.nsteps):
             sim.step()
             state["dts"].append(sim.dtpre if sim.symplectic else sim.dt_stats[-1])
+            gauges.measure(sim)
             if bar is not None:
                 bar.update(min(sim.time, tmax) - bar.n)
             if sim.time >= tnext or (opts.nsteps is not None and sim.nstep >= opts.nsteps):
@@ -261,6 +272,8 @@ def run(opts: RunOptions) -> int:
         log("- data/PartMotionRef.ibi4....: Binary file with reference points of moving bodies.")
     if writer is not None and floatings is not None:
         log("- data/PartFloatInfo.ibi4....: Binary file with floating body data for each PART.")
+    for name in gauges.save(dirout):
+        log(f"- {name + ':':<27} gauge measurements (time and values, one row per output).")
     log("", f"Finished execution (code={1 if aborted else 0}).")
     log.flush()
     runlog.write_run_parts(dirout / "RunPARTs.csv", parts_rows)

@@ -1,0 +1,74 @@
+"""The solver against real DualSPHysics 5.4 runs on the same Case.xml + Case.bi4 (fixtures).
+
+Measured agreement (pydsph vs DualSPHysics 5.4.355 CPU, 1 thread), particles matched by Idp:
+dambreak_2d (Verlet, DDT2): same steps (784, 1571, 2363, 3158), same particle counts and the same
+excluded ids at every part, max |dpos| 9.2e-7 m at part 1 and 4.5e-5 m at part 4 (dp = 0.02);
+cylinder_entry_2d (Symplectic, moving cylinder): max |dpos| 7e-8 m at part 1, 3e-6 m at part 2,
+then the splash diverges (1.5 cm at part 3); cylinder_fall_2d (floating): 1.9e-7 m at part 1.
+The default tests check part 1 with tolerance 1e-5 m (dp/2000); the slow ones every part.
+"""
+import numpy as np
+import pandas as pd
+import pytest
+
+from conftest import FIXTURES
+from dsph.files import read_part, read_part_out
+from solver.cli import main
+
+
+def run_case(tmp_path, name, *opts):
+    case_dir = tmp_path / name
+    case_dir.mkdir()
+    for ext in ("xml", "bi4"):
+        (case_dir / f"Case.{ext}").write_bytes((FIXTURES / "gencase" / name / f"Case.{ext}").read_bytes())
+    assert main([str(case_dir / "Case"), str(case_dir), *opts]) == 0
+    return case_dir
+
+
+def compare_part(ours, ref, pos_tol):
+    assert ours.np == ref.np
+    assert ours.step == ref.step
+    assert ours.time == pytest.approx(ref.time, rel=1e-6)
+    o, r = np.argsort(ours.idp), np.argsort(ref.idp)
+    np.testing.assert_array_equal(ours.idp[o], ref.idp[r])
+    err = np.abs(ours.pos[o] - ref.pos[r]).max()
+    assert err < pos_tol, f"max position difference {err:.3g} m"
+    np.testing.assert_allclose(ours.rhop[o], ref.rhop[r], atol=0.05)
+
+
+def test_dambreak_first_part_matches_dualsphysics(tmp_path):
+    out = run_case(tmp_path, "dambreak_2d", "-tmax:0.05")
+    ref_dir = FIXTURES / "solver" / "dambreak_2d"
+    ref = read_part(ref_dir / "data" / "Part_0001.bi4")
+    ours = read_part(out / "data" / "Part_0001.bi4")
+    compare_part(ours, ref, 1e-5)
+    # Same cell order as DualSPHysics (stable counting sort with the boundary "ignore" box).
+    np.testing.assert_array_equal(read_part(out / "data" / "Part_0000.bi4").idp,
+                                  read_part(ref_dir / "data" / "Part_0000.bi4").idp)
+    # The 27 particles excluded (all by position) are the real run's.
+    ref_out = read_part_out(ref_dir / "data" / "PartOut_000.obi4").parts[0]
+    our_out = read_part_out(out / "data" / "PartOut_000.obi4").parts[0]
+    np.testing.assert_array_equal(np.sort(our_out.idp), np.sort(ref_out.idp))
+    np.testing.assert_array_equal(our_out.motive, 1)
+    parts = pd.read_csv(out / "RunPARTs.csv", sep=";", thousands=",", nrows=2)
+    refparts = pd.read_csv(ref_dir / "RunPARTs.csv", sep=";", thousands=",", nrows=2)
+    for col in ("Steps", "NpSim", "NpOut", "NctSim", "NpOutPos"):
+        assert list(parts[col]) == list(refparts[col]), col
+    np.testing.assert_allclose(parts["DtMin [s]"], refparts["DtMin [s]"], rtol=1e-6)
+
+
+def test_cylinder_entry_first_part_matches_dualsphysics(tmp_path):
+    out = run_case(tmp_path, "cylinder_entry_2d", "-tmax:0.01")
+    ref = read_part(FIXTURES / "solver" / "cylinder_entry_2d" / "data" / "Part_0001.bi4")
+    compare_part(read_part(out / "data" / "Part_0001.bi4"), ref, 1e-5)
+    assert (out / "data" / "PartMotionRef.ibi4").is_file()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, nparts, tol", [("dambreak_2d", 4, 2e-4), ("cylinder_entry_2d", 2, 2e-5),
+                                                ("cylinder_fall_2d", 4, 1e-3)])
+def test_all_parts_match_dualsphysics(tmp_path, name, nparts, tol):
+    out = run_case(tmp_path, name)
+    for k in range(1, nparts + 1):
+        ref = read_part(FIXTURES / "solver" / name / "data" / f"Part_{k:04d}.bi4")
+        compare_part(read_part(out / "data" / f"Part_{k:04d}.bi4"), ref, tol)
