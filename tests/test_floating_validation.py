@@ -1,0 +1,228 @@
+"""Floating bodies end to end: gencase -> dualsphysics -> floatinginfo on small cases.
+
+Each case runs the real console scripts (as a user would) and is checked against numbers nobody
+here wrote: the discrete rigid-body update of solver-numerics.md §4 and analytic free fall, the
+hydrostatic equilibrium of a half-density box, the study's free-fall geometry (Greenhow & Lin
+1983: 2.95 m/s and 0.301 s at the surface, refdata/greenhow_lin_1983_freefall_parameters.csv),
+the real DualSPHysics 5.4 run of fixtures/solver/cylinder_fall_2d (through the impact) and, in
+the slow test, the Greenhow & Lin penetration curves.  Bad input must give one line and exit 1
+in the tool that should catch it.
+"""
+from __future__ import annotations
+
+import math
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from conftest import EXAMPLES, REFDATA, REPO
+from dsph.casexml import read_casexml
+from dsph.files import read_float_info, read_part
+
+BIN = Path(sys.executable).parent
+# the console scripts import the packages from the checkout (as in test_examples_cases.py)
+ENV = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")]))
+CASES = Path(__file__).resolve().parent / "floating_cases"
+FALL_DEF = EXAMPLES / "02_cylinder_fall_2d" / "CylinderFall2D_Def.xml"
+MK = 60                      # mkbound 50 of every case here -> mk 60 (mkconfig fluidcount 9)
+ONE_LINE = re.compile(r"^(gencase|dualsphysics|floatinginfo): \S.*\S$")
+
+
+def tool(prog: str, *args, timeout: int = 1800) -> subprocess.CompletedProcess:
+    """Run one console script of the checkout."""
+    return subprocess.run([str(BIN / prog), *map(str, args)], capture_output=True, text=True,
+                          timeout=timeout, env=ENV)
+
+
+def ok(r: subprocess.CompletedProcess) -> subprocess.CompletedProcess:
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    return r
+
+
+def refused(r: subprocess.CompletedProcess, prog: str, *words: str) -> str:
+    """The call failed with exit 1 and one error line from ``prog`` naming every word."""
+    err = r.stderr.strip()
+    assert r.returncode == 1, (r.returncode, r.stdout[-1000:], err)
+    assert "Traceback" not in r.stderr and len(err.splitlines()) == 1, err
+    assert ONE_LINE.match(err) and err.startswith(f"{prog}: "), err
+    for w in words:
+        assert w.lower() in err.lower(), (w, err)
+    return err
+
+
+def build(def_xml: Path, out: Path, *opts) -> Path:
+    """gencase into ``out/Case``; returns the case path (without extension)."""
+    ok(tool("gencase", def_xml.with_suffix(""), out / "Case", *opts))
+    return out / "Case"
+
+
+def simulate(case: Path, *opts) -> Path:
+    """dualsphysics on one thread (results do not depend on the thread count); returns the run folder."""
+    ok(tool("dualsphysics", case, case.parent, "-ompthreads:1", *opts))
+    return case.parent
+
+
+def variant(src: Path, dst: Path, *edits: tuple[str, str]) -> Path:
+    """Copy of a Def file with text replacements (each must apply)."""
+    text = src.read_text()
+    for old, new in edits:
+        assert old in text, old
+        text = text.replace(old, new)
+    dst.write_text(text)
+    return dst
+
+
+def floating_csv(run: Path, *opts) -> pd.DataFrame:
+    """floatinginfo's CSV of body mk 60, columns without units (``center.z``, ``penetration``...)."""
+    ok(tool("floatinginfo", "-dirdata", run / "data", "-savemotion:0", *opts, "-savedata", run / "csv" / "F"))
+    df = pd.read_csv(run / "csv" / f"F_mk{MK}.csv", sep=";")
+    df.columns = [re.sub(r" \[.*\]$", "", c.strip()) for c in df.columns]
+    return df
+
+
+def body(case_xml: Path):
+    """The (only) floating block of a Case.xml."""
+    (b,) = read_casexml(case_xml).blocks_of("floating")
+    return b
+
+
+def body_positions(part_file: Path, b) -> np.ndarray:
+    """Positions of a block's particles in a Part file, in id order."""
+    p = read_part(part_file)
+    sel = (p.idp >= b.begin) & (p.idp < b.begin + b.count)
+    return p.pos[sel][np.argsort(p.idp[sel])]
+
+
+# ---------------------------------------------------------------------------------------------
+# 1. a body with nothing to touch: discrete update of solver-numerics.md §4 and g t^2 / 2
+
+@pytest.fixture(scope="module")
+def free_fall(tmp_path_factory):
+    out = tmp_path_factory.mktemp("freefall")
+    return simulate(build(CASES / "FreeFall2D_Def.xml", out))
+
+
+def test_free_fall_is_the_discrete_rigid_body_update(free_fall):
+    """Symplectic, no force: ``c' = c + dt V`` (old V), ``V' = V + dt g`` (§4.3), so after N steps
+    of lengths dt_k, ``z = z0 - g/2 ((sum dt)^2 - sum dt^2)`` and ``V = -g sum dt``.  Here the
+    first step is DtIni = h/cs0 and every later one CFL h/cs0 (§3.3, §3.4: no acceleration,
+    10 v_max < cs0, no approaching pairs).  Tolerances: dt to float32 h (1e-6), z to 1e-9 m."""
+    case = read_casexml(free_fall / "Case.xml")
+    c = case.constants
+    g = -c.gravity[2]
+    cs0 = math.sqrt(c.b * c.gamma / c.rhop0)
+    dt0, dt = c.h / cs0, c.cflnumber * c.h / cs0
+    b = body(free_fall / "Case.xml")
+    fi = read_float_info(free_fall / "data" / "PartFloatInfo.ibi4")
+    assert len(fi.parts) == 7 and fi.parts[-1].time >= 0.3
+    z0 = b.floating.center[2]
+    for rec in fi.parts[1:]:
+        n, t = rec.step, rec.time
+        assert t == pytest.approx(dt0 + (n - 1) * dt, rel=1e-6), "time steps are not h/cs0, CFL h/cs0..."
+        sum_dt2 = dt0 ** 2 + (t - dt0) ** 2 / (n - 1)
+        assert rec.center[0, 2] == pytest.approx(z0 - g / 2 * (t ** 2 - sum_dt2), abs=1e-9)
+        assert rec.fvel[0, 2] == pytest.approx(-g * t, rel=1e-6)
+        np.testing.assert_array_equal(rec.center[0, :2], b.floating.center[:2])
+        np.testing.assert_array_equal(rec.fvel[0, :2], 0)
+        np.testing.assert_array_equal(rec.fomega, 0)
+        np.testing.assert_array_equal(rec.fluforcelin, 0)
+
+
+def test_free_fall_within_1e4_m_of_analytic_and_rigid(free_fall):
+    """Centre within 1e-4 m of z0 - g t^2/2 up to 0.3 s (the O(dt) lag is g t dt / 2 = 4e-5 m);
+    the body's particles translate rigidly with the centre (float32 positions: 1e-6 m)."""
+    b = body(free_fall / "Case.xml")
+    df = floating_csv(free_fall)
+    g = 9.81
+    t = df["time"].to_numpy()
+    err = df["center.z"].to_numpy() - (b.floating.center[2] - g * t ** 2 / 2)
+    assert t[-1] >= 0.3 and np.abs(err).max() < 1e-4, err
+    assert np.abs(err[1:]).min() > 0, "exactly analytic: the discrete lag of §4 is missing"
+    r0 = body_positions(free_fall / "data" / "Part_0000.bi4", b)
+    r6 = body_positions(free_fall / "data" / "Part_0006.bi4", b)
+    shift = df["center.z"].iloc[-1] - b.floating.center[2]
+    np.testing.assert_allclose(r6 - r0, np.broadcast_to([0, 0, shift], r0.shape), atol=1e-6)
+
+
+# ---------------------------------------------------------------------------------------------
+# 4. (slow) the study's free fall against the Greenhow & Lin (1983) penetration curves
+
+#: the resolution of the slow test: the finest whose HB + NB runs take about 20 min on the
+#: project's 2-core machine (DualSPHysics's own figures at this dp: perf-reference.md)
+GREENHOW_DP = 0.01
+D = 0.11
+
+
+def greenhow_errors(df: pd.DataFrame, name: str) -> tuple[np.ndarray, np.ndarray]:
+    """Simulated depth/D minus the experiment at its t* <= 1.5 points (linear in the simulated curve)."""
+    exp = pd.read_csv(REFDATA / f"greenhow_lin_1983_{name}_experimental_sun2018.csv", comment="#")
+    exp = exp[exp["t_sqrt_g_over_D"] <= 1.5]
+    tstar, pen = df["t*sqrt(g/D)"].to_numpy(), df["depth/D"].to_numpy()
+    assert tstar[-1] >= exp["t_sqrt_g_over_D"].max(), "run too short for the experiment's points"
+    sim = np.interp(exp["t_sqrt_g_over_D"], tstar, pen)
+    return exp["t_sqrt_g_over_D"].to_numpy(), sim - exp["penetration_over_D"].to_numpy()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, weight, rms_max", [("HB", "0.5", 0.05), ("NB", "1.0", 0.171)])
+def test_penetration_against_greenhow_lin(tmp_path, name, weight, rms_max):
+    """shared/cases/CaseCylinderFall2D_Def.xml (the case of perf-reference.md) at GREENHOW_DP up to
+    t* = 1.5 past the contact; ``floatinginfo -penetration -nondim:D`` (lowest body particle below
+    the top fluid layer, t* from its crossing).  HB must come within 0.05 D RMS of the
+    experiment (the brief's target); NB, with no target of its own, no worse than DualSPHysics's
+    HB figure at dp 0.01 (0.171 D).  Both are printed with the max error."""
+    src = REPO.parent / "shared" / "cases" / "CaseCylinderFall2D_Def.xml"
+    def_xml = variant(src, tmp_path / "Fall_Def.xml",
+                      ('relativeweight="0.5"', f'relativeweight="{weight}"'))
+    run = simulate(build(def_xml, tmp_path, f"-dp:{GREENHOW_DP}"), "-tmax:0.47")
+    df = floating_csv(run, "-penetration", f"-nondim:{D}")
+    t, err = greenhow_errors(df, name)
+    rms, emax = float(np.sqrt(np.mean(err ** 2))), float(np.abs(err).max())
+    b = body(run / "Case.xml")
+    print(f"\n{name} dp {GREENHOW_DP}: body {b.count} particles, {b.floating.massbody:g} kg/m; "
+          f"penetration error vs Greenhow & Lin at t* {np.round(t, 3).tolist()}: "
+          f"{np.round(err, 4).tolist()} D; RMS {rms:.4f} D, max {emax:.4f} D")
+    assert rms < rms_max, f"RMS {rms:.3f} D, max {emax:.3f} D"
+
+
+# ---------------------------------------------------------------------------------------------
+# 2. a box of density 500 in still water floats with half its height submerged
+
+def test_half_density_box_floats_half_submerged_without_drift(tmp_path):
+    """FloatingBox2D (dp 0.02): the rasterised box (17 x 9 particles, H = 9 dp, its mass from
+    the same count) must float with draft/H = rho_body/rho0 = 0.5 within 0.03.  The draft is the
+    time mean over t >= 0.4 s (one heave period, ~0.8 s, of the undamped oscillation started by
+    the initial imbalance) of (top fluid layer away from the box + dp/2) - (lowest body particle
+    - dp/2).  No sideways drift: |x_c - x_c0| < 1e-5 m (dp/2000) and the bottom stays level
+    (|pitch| < 1e-4 rad) in this mirror-symmetric case."""
+    run = simulate(build(CASES / "FloatingBox2D_Def.xml", tmp_path))
+    case = read_casexml(run / "Case.xml")
+    dp = case.constants.dp
+    b = body(run / "Case.xml")
+    fluid0 = case.blocks_of("fluid")[0].begin
+    fi = read_float_info(run / "data" / "PartFloatInfo.ibi4")
+    assert fi.parts[-1].time >= 1.2
+    drafts, pitch = [], []
+    for rec in fi.parts:
+        p = read_part(run / "data" / f"Part_{rec.cpart:04d}.bi4")
+        x, z = p.pos[:, 0], p.pos[:, 2]
+        inb = (p.idp >= b.begin) & (p.idp < b.begin + b.count)
+        far = (p.idp >= fluid0) & ((x < x[inb].min() - 2 * dp) | (x > x[inb].max() + 2 * dp))
+        cols = np.round(x[far] / dp).astype(int)
+        top = pd.Series(z[far]).groupby(cols).max().mean()
+        drafts.append((rec.time, top + dp / 2 - (z[inb].min() - dp / 2)))
+        lo = inb & (z < z[inb].min() + dp / 2)
+        pitch.append(np.polyfit(x[lo], z[lo], 1)[0] if lo.sum() > 1 else 0.0)
+    t, draft = np.array(drafts).T
+    height = len(np.unique(np.round(body_positions(run / "data" / "Part_0000.bi4", b)[:, 2] / dp))) * dp
+    ratio = draft[t >= 0.4].mean() / height
+    assert ratio == pytest.approx(0.5, abs=0.03), ratio
+    x = fi.series("center")[:, 0, 0]
+    assert np.abs(x - x[0]).max() < 1e-5
+    assert np.abs(pitch).max() < 1e-4
