@@ -134,7 +134,7 @@ def _floating_mass(case_xml: Path) -> float:
     from lxml import etree
 
     tree = etree.parse(str(case_xml), etree.XMLParser(resolve_entities=False, no_network=True))
-    return float(tree.find(".//floatings/floating/massbody").get("value"))
+    return float(tree.find(".//particles/floating/massbody").get("value"))
 
 
 def run_one(case: Case, variant: str, dp: float, workdir: Path, threads: int, timeout_s: float,
