@@ -1,8 +1,9 @@
 """The post-processing tools on what our own ``dualsphysics`` writes (not only on real fixtures).
 
 Two short runs of the real GenCase cases (3 PARTs each, a few seconds): ``cylinder_entry_2d``
-(moving cylinder mk 20 above still water 0.3 m deep) and ``cylinder_fall_2d`` (floating cylinder
-mk 60 falling freely 0.1 m above the water). Checks use numbers nobody here wrote: hydrostatics
+(moving cylinder mk 20 above still water 0.3 m deep, with force gauges on the tank and the
+cylinder added to its Case.xml) and ``cylinder_fall_2d`` (floating cylinder mk 60 falling freely
+0.1 m above the water). Checks use numbers nobody here wrote: hydrostatics
 ``p = rho0 g (H - z)`` of GenCase's initial state, free fall before contact, the real tools' PART 0
 rows (our PART 0 holds the same state as the real solver's), and the file layouts of the fixtures.
 """
@@ -16,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from lxml import etree
 from vtk.util.numpy_support import vtk_to_numpy
 
 from conftest import FIXTURES
@@ -29,14 +31,27 @@ RHO0, G = 1000.0, 9.81
 DEPTH = 0.3                       # still water of both cases (fixtures README)
 TOOLS = FIXTURES / "tools" / "cylinder_entry_2d"
 NPARTS = 3                        # PART 0, 1, 2
+# Force gauges of every step (gauges.md) on the tank (mkbound 0 = mk 10) and the cylinder (mkbound 10).
+GAUGES = """<gauges><default><output value="true"/><computedt value="0"/><outputdt value="0"/></default>
+<force name="Tank"><target mkbound="0"/></force><force name="Cyl"><target mkbound="10"/></force></gauges>"""
+GAUGE_HEADER = "time [s];force [N];forcex [N];forcey [N];forcez [N]"
 
 
-def _solver_run(tmp_path_factory, case: str, tmax: float) -> Path:
-    """Run ``dualsphysics`` on a copy of the real GenCase output; returns the run folder
-    (Case.xml beside data/, as DualSPHysics leaves it when GenCase and solver share ``out/``)."""
+def _solver_run(tmp_path_factory, case: str, tmax: float, gauges: str | None = None) -> Path:
+    """Run ``dualsphysics`` on a copy of the real GenCase output (``gauges``: XML put in
+    ``<execution><special>``); returns the run folder (Case.xml beside data/, as DualSPHysics
+    leaves it when GenCase and solver share ``out/``)."""
     run = tmp_path_factory.mktemp(case)
-    for name in ("Case.xml", "Case.bi4"):
-        shutil.copy(FIXTURES / "gencase" / case / name, run / name)
+    shutil.copy(FIXTURES / "gencase" / case / "Case.bi4", run / "Case.bi4")
+    tree = etree.parse(str(FIXTURES / "gencase" / case / "Case.xml"),
+                       etree.XMLParser(resolve_entities=False, no_network=True))
+    if gauges is not None:
+        execution = tree.getroot().find("execution")
+        special = execution.find("special")
+        if special is None:
+            special = etree.SubElement(execution, "special")
+        special.append(etree.fromstring(gauges))
+    tree.write(str(run / "Case.xml"))
     exe = Path(sys.executable).with_name("dualsphysics")
     cmd = [str(exe)] if exe.is_file() else [sys.executable, "-m", "solver"]
     r = subprocess.run(cmd + [str(run / "Case"), f"-tmax:{tmax}", f"-tout:{tmax / 2}"],
@@ -48,7 +63,7 @@ def _solver_run(tmp_path_factory, case: str, tmax: float) -> Path:
 
 @pytest.fixture(scope="module")
 def entry(tmp_path_factory) -> Path:
-    return _solver_run(tmp_path_factory, "cylinder_entry_2d", 0.002)
+    return _solver_run(tmp_path_factory, "cylinder_entry_2d", 0.002, GAUGES)
 
 
 @pytest.fixture(scope="module")
@@ -191,3 +206,35 @@ def test_computeforces_floating_weight(fall, tmp_path):
     # massbody 4.85 kg/m (fixtures README) times g; no fluid force before contact
     np.testing.assert_allclose(df["Weight.z [N/m]"], -4.85 * G, rtol=1e-6)
     assert (df["ForceFluid [N/m]"] == 0).all()
+
+
+def test_force_gauge_csv_and_computeforces_gaugecsv(entry, tmp_path):
+    """Our solver's GaugesForce CSVs (gauges.md layout) through ``computeforces -gaugecsv -cs``."""
+    for name in ("Tank", "Cyl"):
+        lines = (entry / f"GaugesForce_{name}.csv").read_text().splitlines()
+        assert lines[0] == GAUGE_HEADER
+    cyl = (entry / "GaugesForce_Cyl.csv").read_text().splitlines()
+    assert set(cyl[1:]) == {f"{t};0;0;0;0" for t in (ln.split(";")[0] for ln in cyl[1:])}   # no contact
+    tank = pd.read_csv(entry / "GaugesForce_Tank.csv", sep=";")
+    assert tank["time [s]"].iloc[0] == 0 and tank["time [s]"].is_monotonic_increasing
+    # the gauge and computeforces sum the same fluid force on the tank: equal on the PART 0 state
+    assert computeforces(["-dirdata", str(entry / "data"), "-last:0", "-onlymk:10",
+                          "-savecsv", str(tmp_path / "T0.csv")]) == 0
+    fz0 = pd.read_csv(tmp_path / "T0.csv", sep=";")["ForceFluid.z [N/m]"].iloc[0]
+    assert tank["forcez [N]"].iloc[0] == pytest.approx(fz0, rel=1e-4)
+    out = tmp_path / "cs" / "TankCs.csv"
+    assert computeforces(["-gaugecsv", str(entry / "GaugesForce_Tank.csv"), "-cs:1000:5:0.1",
+                          "-contact:0.01", "-savecsv", str(out)]) == 0
+    assert out.read_text().splitlines()[0] == GAUGE_HEADER + ";Cs [-];vt/r [-]"
+    df = pd.read_csv(out, sep=";")
+    assert len(df) == len(tank)
+    np.testing.assert_array_equal(df.iloc[:, :5], tank)          # the gauge columns pass unchanged
+    # Cs = Fz / (rho v^2 r) and vt/r = v (t - t0) / r, to the %g print precision (6 digits)
+    np.testing.assert_allclose(df["Cs [-]"], tank["forcez [N]"] / (1000 * 5 ** 2 * 0.1), rtol=1e-5)
+    np.testing.assert_allclose(df["vt/r [-]"], 5 * (tank["time [s]"] - 0.01) / 0.1, rtol=1e-5, atol=1e-6)
+    # the cylinder gauge with the contact time found from the Part files (0.05 m gap at 5 m/s)
+    assert computeforces(["-gaugecsv", str(entry / "GaugesForce_Cyl.csv"), "-dirdata", str(entry / "data"),
+                          "-onlymk:20", "-cs:1000:5:0.1", "-savecsv", str(tmp_path / "CylCs")]) == 0
+    cyl_cs = pd.read_csv(tmp_path / "CylCs.csv", sep=";")
+    assert (cyl_cs["Cs [-]"] == 0).all()
+    assert cyl_cs["vt/r [-]"].iloc[0] == pytest.approx(-0.5, abs=1e-5)
