@@ -10,9 +10,9 @@ Cases (the study's own Def files of ``examples/``, water 2.0 x 0.5 m as in ``sha
   above the water, to t = 0.5 s; error = RMS and maximum deviation of penetration/D from the six
   Greenhow & Lin points.
 
-Errors are computed by the study's own analysis (``examples/common/analysis.py``). The force comes
-from ComputeForces on Part files written every ``CYLINDER_TOUT`` (the solver has no in-run force
-gauge yet; the analysis takes ``GaugesForce_Cylinder.csv`` instead as soon as the solver writes it).
+Errors are computed by the study's own analysis (``examples/common/analysis.py``). The cylinder force
+comes from the solver's in-run force gauge (``GaugesForce_Cylinder.csv``, every step, as in the
+DualSPHysics reference runs); the fall's centre from FloatingInfo at every PART (0.005 s).
 
 Variants (:data:`VARIANTS`) change the solver through its command-line options or the case constants.
 Every run lives in ``<workdir>/<case>/<variant>_dp<dp>/`` and leaves ``result.json``; a finished step
@@ -48,8 +48,6 @@ from examples.common import analysis, setvars  # noqa: E402
 
 EXAMPLES = pipeline.REPO / "examples"
 PERF_REFERENCE = pipeline.SHARED / "perf-reference.md"
-#: Part interval of the cylinder runs [s]: 72 force samples over 0.1 <= vt/r <= 1 (0.018 s)
-CYLINDER_TOUT = 0.00025
 #: C_S of Campbell & Weynberg at contact (refdata/cylinder_cs_campbell_weynberg_1980.csv, vt/r = 0)
 CS_CW_CONTACT = 5.15
 
@@ -63,7 +61,6 @@ class Case:
     variables: dict[str, str]
     constants: dict[str, str]
     solver_options: tuple[str, ...]
-    body_mk: int
     #: error columns; the first is the one drawn against run time
     errors: tuple[str, ...]
     #: the perf-reference.md table of DualSPHysics on this case starts after this text
@@ -76,14 +73,14 @@ CASES = {
         "cylinder", EXAMPLES / "01_cylinder_entry_2d" / "CylinderEntry2D_Def.xml",
         {"vEntry": "5", "tankL": "2.0", "depth": "0.5"},
         {"constantsdef.coefh": "1.2", "constantsdef.coefsound": "20", "constantsdef.speedsystem": "5"},
-        ("-tmax:0.06", f"-tout:{CYLINDER_TOUT}"), 20,
+        ("-tmax:0.06",),
         ("mean_dev_cw", "peak_err", "peak_cs_raw", "vt_r_at_peak_raw", "first_force_ms_before_contact"),
         "Cylinder forced entry", "mean deviation"),
     "fall": Case(
         "fall", EXAMPLES / "02_cylinder_fall_2d" / "CylinderFall2D_Def.xml",
         {"rhoBody": "500", "tankL": "2.0", "depth": "0.5", "tMax": "0.5"},
         {"constantsdef.coefh": "1.2", "constantsdef.coefsound": "20"},
-        (), 60,
+        (),
         ("rms_err_D", "max_err_D", "body_mass_err"),
         "Half-buoyant free fall", "RMS error"),
 }
@@ -157,11 +154,7 @@ def run_one(case: Case, variant: str, dp: float, workdir: Path, threads: int, ti
                           f"-dp:{dp:g}", "-save:-vtkcells,-vtkfreept"]),
              ("dualsphysics", [pipeline.tool("dualsphysics"), str(folder / "Case"), str(folder), "-svres",
                                f"-ompthreads:{threads}", *case.solver_options, *var.options])]
-    if case.name == "cylinder":
-        steps.append(("computeforces", [pipeline.tool("computeforces"), "-dirdata", str(folder / "data"),
-                                        f"-onlymk:{case.body_mk}", "-savecsv",
-                                        str(folder / "csv" / "ForceCylinder")]))
-    else:
+    if case.name == "fall":
         steps.append(("floatinginfo", [pipeline.tool("floatinginfo"), "-dirdata", str(folder / "data"),
                                        "-savemotion:0", "-savedata", str(folder / "csv" / "FloatingMotion")]))
     res = pipeline.run_steps(steps, folder, timeout_s, redo)
@@ -226,7 +219,8 @@ def write_table(rows: list[dict]) -> pd.DataFrame:
         if d.empty:
             continue
         cols = ["variant", "dp", "np", "steps", "tsim_s", "particle_steps_per_s", "threads", "load_before",
-                "load_after", *[c for c in case.errors if c in d], "order", "disk_MB", "status"]
+                "load_after", *[c for c in case.errors if c in d], "order", "disk_MB", "status",
+                *(["force_source"] if "force_source" in d else [])]
         lines += [f"### {case.name}", "", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
         for _, r in d.iterrows():
             lines.append("| " + " | ".join(_fmt(r.get(c)) for c in cols) + " |")
