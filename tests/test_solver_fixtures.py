@@ -55,6 +55,12 @@ def test_dambreak_first_part_matches_dualsphysics(tmp_path):
     for col in ("Steps", "NpSim", "NpOut", "NctSim", "NpOutPos"):
         assert list(parts[col]) == list(refparts[col]), col
     np.testing.assert_allclose(parts["DtMin [s]"], refparts["DtMin [s]"], rtol=1e-6)
+    # In-run SWL gauges: same rows as DualSPHysics (times %f, values %g) inside the run's window.
+    for name in ("GaugesSWL_Swl_x02.csv", "GaugesSWL_Swl_z003.csv"):
+        ours_rows = (out / name).read_text().splitlines()
+        ref_rows = (ref_dir / name).read_text().splitlines()
+        assert len(ours_rows) > 1
+        assert ours_rows == ref_rows[:len(ours_rows)], name
 
 
 def test_cylinder_entry_first_part_matches_dualsphysics(tmp_path):

@@ -1,0 +1,156 @@
+"""Solver speed benchmark: dam breaks at fixed step counts, 1 and 2 threads (``make bench``).
+
+Physics as perf-reference.md (the DualSPHysics 5.4 CPU reference): Symplectic, Wendland,
+artificial viscosity 0.01, DBC, Molteni DDT 0.1, CFL 0.2, coefh 1, coefsound 20, hydrostatic
+initial density, single-layer walls; 2-D tank 4 x 3 m with a 1 x 2 m column (dp 0.01 / 0.005 /
+0.0025: about 21 k, 82 k, 324 k particles) and a 3-D dam break of about 100 k particles.  Each
+case is generated with ``gencase`` and run with ``dualsphysics -nsteps:N``; the solver's own
+"Simulation Runtime" (compile time excluded, reported apart) gives particle-steps/s, and a
+pair count on the initial state gives pair interactions/s (neighbours within 2h, both fluid passes
+and the boundary pass, two interactions per symplectic step).
+
+Usage: ``python benchmarks/run_all.py [--cases 2d20k,2d80k,2d300k,3d100k] [--threads 1,2]
+[--steps N] [--workdir DIR]``.  The machine is shared: report the load printed at the start.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+from numba import njit
+
+from dsph.files import read_part
+from gencase.cli import main as gencase_main
+from solver.cli import main as solver_main
+
+CONSTANTS = """<constantsdef><lattice bound="1" fluid="1" /><gravity x="0" y="0" z="-9.81" />
+ <rhop0 value="1000" /><rhopgradient value="2" /><hswl value="0" auto="true" /><gamma value="7" />
+ <speedsystem value="0" auto="true" /><coefsound value="20" /><speedsound value="0" auto="true" />
+ <coefh value="1.0" /><cflnumber value="0.2" /><h value="0" auto="true" /><b value="0" auto="true" />
+ <massbound value="0" auto="true" /><massfluid value="0" auto="true" /></constantsdef>"""
+PARAMS = """<parameters><parameter key="StepAlgorithm" value="2" /><parameter key="Kernel" value="2" />
+ <parameter key="ViscoTreatment" value="1" /><parameter key="Visco" value="0.01" />
+ <parameter key="ViscoBoundFactor" value="1" /><parameter key="DensityDT" value="1" />
+ <parameter key="DensityDTvalue" value="0.1" /><parameter key="TimeMax" value="1" />
+ <parameter key="TimeOut" value="1" /></parameters>"""
+
+
+def dambreak_def(dp: float, dim3: bool) -> str:
+    """GenCase definition of the benchmark dam break."""
+    if dim3:
+        tank, col, ymin, ymax = (1.6, 0.6, 0.6), (0.4, 0.6, 0.3), -0.05, 0.65
+    else:
+        tank, col, ymin, ymax = (4.0, 0.0, 3.0), (1.0, 0.0, 2.0), 0.0, 0.0
+    ty = tank[1] if dim3 else 0.2
+    py = 0.0 if dim3 else -0.1
+    return f"""<?xml version="1.0" encoding="UTF-8" ?>
+<case><casedef>{CONSTANTS}<mkconfig boundcount="240" fluidcount="9" />
+<geometry><definition dp="{dp}"><pointref x="0" y="0" z="0" />
+ <pointmin x="-0.05" y="{ymin}" z="-0.05" /><pointmax x="{tank[0] + 0.05}" y="{ymax}" z="{tank[2] + 0.05}" />
+</definition><commands><mainlist><setdrawmode mode="full" />
+ <setmkfluid mk="0" /><drawbox><boxfill>solid</boxfill><point x="0" y="{py}" z="0" />
+ <size x="{col[0]}" y="{col[1] if dim3 else 0.2}" z="{col[2]}" /></drawbox>
+ <setmkbound mk="0" /><drawbox><boxfill>bottom | left | right | front | back</boxfill>
+ <point x="0" y="{py}" z="0" /><size x="{tank[0]}" y="{ty}" z="{tank[2]}" /></drawbox>
+</mainlist></commands></geometry></casedef><execution>{PARAMS}</execution></case>
+"""
+
+
+CASES = {"2d20k": (0.01, False, 400), "2d80k": (0.005, False, 150), "2d300k": (0.0025, False, 40),
+         "3d100k": (0.0125, True, 40)}
+
+
+def count_pairs(pos: np.ndarray, ptype: np.ndarray, h: float, dim3: bool) -> int:
+    """Pairs within 2h seen by the three passes (fluid-fluid, fluid-bound, bound-fluid; no
+    boundary-boundary pairs), with a 2h cell list."""
+    c = ((pos - pos.min(axis=0)) / (2.0 * h)).astype(np.int64)
+    nc = c.max(axis=0) + 1
+    key = c[:, 0] + nc[0] * (c[:, 1] + nc[1] * c[:, 2])
+    order = np.argsort(key, kind="stable")
+    begin = np.zeros(int(nc.prod()) + 1, np.int64)
+    np.add.at(begin, key + 1, 1)
+    return _count(pos, ptype, c, nc, order, np.cumsum(begin), h, dim3)
+
+
+@njit(cache=True)
+def _count(pos, ptype, c, nc, order, begin, h, dim3):
+    total = 0
+    for a in range(pos.shape[0]):
+        for dz in range(-1, 2):
+            for dy in range(-1 if dim3 else 0, 2 if dim3 else 1):
+                for dx in range(-1, 2):
+                    cx, cy, cz = c[a, 0] + dx, c[a, 1] + dy, c[a, 2] + dz
+                    if cx < 0 or cy < 0 or cz < 0 or cx >= nc[0] or cy >= nc[1] or cz >= nc[2]:
+                        continue
+                    k = cx + nc[0] * (cy + nc[1] * cz)
+                    for j in range(begin[k], begin[k + 1]):
+                        b = order[j]
+                        if b == a or (ptype[a] < 2 and ptype[b] < 2):
+                            continue
+                        d2 = ((pos[a] - pos[b]) ** 2).sum()
+                        if d2 <= 4 * h * h:
+                            total += 1
+    return total
+
+
+def run_case(name: str, workdir: Path, threads: list[int], steps: int | None) -> list[str]:
+    dp, dim3, nsteps = CASES[name]
+    nsteps = steps or nsteps
+    d = workdir / name
+    d.mkdir(parents=True, exist_ok=True)
+    (d / "Bench_Def.xml").write_text(dambreak_def(dp, dim3))
+    if not (d / "Case.bi4").is_file():
+        assert gencase_main([str(d / "Bench_Def"), str(d / "Case")]) == 0
+    rows = []
+    for nt in threads:
+        out = d / f"out_{nt}"
+        rc = solver_main([str(d / "Case"), str(out), f"-ompthreads:{nt}", f"-nsteps:{nsteps}", "-sv:none",
+                          "-svres:0"])
+        if rc != 0:
+            raise SystemExit(f"solver failed on {name} (exit {rc})")
+        text = (out / "Run.out").read_text()
+        sim = float(re.search(r"Simulation Runtime\.*: ([0-9.]+)", text).group(1))
+        comp = float(re.search(r"Compile/cache-load time\.*: ([0-9.]+)", text).group(1))
+        npart = _int(re.search(r"Particles of simulation \(initial\): ([0-9,]+)", text))
+        nst = _int(re.search(r"Steps of simulation\.*: ([0-9,]+)", text))
+        pairs = count_pairs(*_initial_state(d), dim3)
+        rows.append(f"{name:7s} {nt:2d} thr  {npart:8,d} particles  {nst:5d} steps  {sim:8.2f} s "
+                    f"(compile {comp:5.2f} s)  {npart * nst / sim / 1e6:6.3f} M particle-steps/s  "
+                    f"{2 * pairs * nst / sim / 1e6:7.1f} M pair interactions/s")
+        print(rows[-1], flush=True)
+    return rows
+
+
+def _int(m: re.Match) -> int:
+    return int(m.group(1).replace(",", ""))
+
+
+def _initial_state(d: Path):
+    from dsph.casexml import read_casexml
+    case = read_casexml(d / "Case.xml")
+    p = read_part(d / "Case.bi4")
+    return p.pos, p.ptype.astype(np.int64), float(case.constants.h)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cases", default=",".join(CASES))
+    ap.add_argument("--threads", default="1,2")
+    ap.add_argument("--steps", type=int, default=None)
+    ap.add_argument("--workdir", default=None)
+    a = ap.parse_args()
+    work = Path(a.workdir) if a.workdir else Path(tempfile.mkdtemp(prefix="pydsph_bench_"))
+    load = os.getloadavg()
+    print(f"pydsph solver benchmark  {time.strftime('%Y-%m-%d %H:%M:%S')}  load average "
+          f"{load[0]:.2f} {load[1]:.2f} {load[2]:.2f}  (cpu count {os.cpu_count()})  work dir {work}")
+    for name in a.cases.split(","):
+        run_case(name, work, [int(t) for t in a.threads.split(",")], a.steps)
+
+
+if __name__ == "__main__":
+    main()
