@@ -226,3 +226,51 @@ def test_half_density_box_floats_half_submerged_without_drift(tmp_path):
     x = fi.series("center")[:, 0, 0]
     assert np.abs(x - x[0]).max() < 1e-5
     assert np.abs(pitch).max() < 1e-4
+
+
+# ---------------------------------------------------------------------------------------------
+# 3. the study's half-buoyant cylinder (r 0.055 m, centre 0.5 m above the water) reaches the surface
+
+@pytest.fixture(scope="module")
+def study_fall(tmp_path_factory):
+    """examples/02_cylinder_fall_2d's Def (HB), coarse dp 0.01, a small tank, until just past contact."""
+    out = tmp_path_factory.mktemp("study_fall")
+    ok(subprocess.run([sys.executable, str(EXAMPLES / "common" / "setvars.py"), str(FALL_DEF),
+                       str(out / "Fall_Def.xml"), "rhoBody=500", "tankL=0.4", "depth=0.15", "tMax=0.31"],
+                      capture_output=True, text=True, timeout=60, env=ENV))
+    return simulate(build(out / "Fall_Def.xml", out, "-dp:0.01"))
+
+
+def freefall_reference() -> dict[str, float]:
+    ref = pd.read_csv(REFDATA / "greenhow_lin_1983_freefall_parameters.csv", comment="#")
+    return dict(zip(ref["quantity"], ref["value"].astype(float)))
+
+
+def test_study_cylinder_reaches_the_surface_at_2_95_m_s_and_0_301_s(study_fall, capsys):
+    """Until the body feels the water it falls ballistically (centre within 3e-4 m of
+    z0 - g t^2/2).  Contact = the lowest body particle reaching the top fluid layer
+    (floatinginfo -penetration: t* = 0 there): at t = 0.3012 s +- 1 %, and the ballistic fall
+    continued from the last force-free PART reaches that level at 2.955 m/s +- 1 %
+    (refdata/greenhow_lin_1983_freefall_parameters.csv).  The water is felt from one kernel reach
+    (2h) above the surface on, as in DualSPHysics (perf-reference.md); the speed the SPH body
+    keeps at the contact is printed.  Ballistic tolerance: the O(dt) lag of the update (§4),
+    g t dt / 2 <= 3e-4 m here (dt <= 2e-4 s)."""
+    ref = freefall_reference()
+    case = read_casexml(study_fall / "Case.xml")
+    h, g = case.constants.h, -case.constants.gravity[2]
+    z0 = body(study_fall / "Case.xml").floating.center[2]
+    df = floating_csv(study_fall, "-penetration", f"-nondim:{D}")
+    t, zc, vz, pen = (df[k].to_numpy() for k in ("time", "center.z", "fvel.z", "penetration"))
+    free = (df[["fluidforcelin.x", "fluidforcelin.z"]] == 0).all(axis=1).to_numpy()
+    k = int(np.argmin(free)) - 1                    # last PART before the first fluid force
+    assert k > 10 and free[:k + 1].all()
+    np.testing.assert_allclose(zc[:k + 1], z0 - g * t[:k + 1] ** 2 / 2, atol=3e-4)
+    assert -pen[k + 1] - 1e-3 < 2 * h < -pen[k] + 1e-3, "fluid force does not start at 2h"
+    t_contact = float(np.mean(t - df["t*sqrt(g/D)"].to_numpy() / math.sqrt(g / D)))
+    v_contact = math.sqrt(vz[k] ** 2 + 2 * g * -pen[k])
+    assert t_contact == pytest.approx(ref["impact_time_s"], rel=0.01)
+    assert v_contact == pytest.approx(ref["impact_velocity_m_s"], rel=0.01)
+    with capsys.disabled():
+        print(f"\nstudy cylinder dp 0.01: contact at {t_contact:.4f} s, ballistic speed {v_contact:.3f} "
+              f"m/s, SPH speed there {-np.interp(t_contact, t, vz):.3f} m/s (force from {-pen[k + 1]:.4f} m "
+              "above)")
