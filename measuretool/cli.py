@@ -17,22 +17,22 @@ from pathlib import Path
 
 import numpy as np
 
+from dsph import vtkio
 from dsph.cells import build_cell_list
+from dsph.eos import tait_pressure
 from dsph.errors import DsphError, cli_entry
 from dsph.files import read_part
 from dsph.kernels import KernelConstants
-from measuretool import hvars as hv
-from measuretool.csvout import MeasureCsv
-from measuretool.interpolate import kernel_sums, shepard
-from measuretool.support import interaction_kernel
-from measuretool.points import PointSet, parse_points_def, read_points_file, read_points_pos
-from measuretool.track import Tracker
-from dsph import vtkio
 from dsph.toolargs import CommonOptions, OptionReader, parse_plus_minus, tool_main
 from dsph.tooldata import DataSource
 from dsph.toolselect import ParticleFilter
-from dsph.eos import tait_pressure
 from dsph.toolvars import VARIABLES, particle_mass
+from measuretool import hvars as hv
+from measuretool.csvout import MeasureCsv
+from measuretool.interpolate import kernel_sums, shepard
+from measuretool.points import PointSet, parse_points_def, read_points_file, read_points_pos
+from measuretool.support import interaction_kernel
+from measuretool.track import Tracker
 
 PROG = "measuretool"
 

@@ -14,26 +14,27 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Iterator
 
 import numpy as np
 import pandas as pd
 
+from dsph import vtkio
 from dsph.atomic import write_text
 from dsph.cells import build_cell_list
 from dsph.constants import TYPE_FLOATING, TYPE_FLUID
+from dsph.eos import sound_speed, tait_pressure
 from dsph.errors import DsphError, cli_entry
-from dsph.files import read_float_info, read_part
+from dsph.files import PartData, read_float_info, read_part
 from dsph.kernels import KERNEL_WENDLAND, KernelConstants
+from dsph.toolargs import CommonOptions, Option, OptionReader, tool_main
+from dsph.tooldata import DataSource
+from dsph.toolselect import ParticleFilter
+from dsph.toolvars import particle_mass
 from measuretool.csvout import force_header, force_row
 from measuretool.forces import VISCO_ARTIFICIAL, VISCO_LAMINAR, ForceModel, boundary_acceleration, total_force
 from measuretool.slamming import Scaling, contact_time
 from measuretool.support import interaction_kernel
-from dsph import vtkio
-from dsph.toolargs import CommonOptions, Option, OptionReader, tool_main
-from dsph.tooldata import DataSource
-from dsph.toolselect import ParticleFilter
-from dsph.eos import sound_speed, tait_pressure
-from dsph.toolvars import particle_mass
 
 PROG = "computeforces"
 
@@ -192,8 +193,8 @@ def _floating_masses(cfg: Config, mk: int) -> tuple[float, float]:
                     element="-onlymk")
 
 
-def run_parts(cfg: Config) -> None:
-    """Force per part from the Part files."""
+def _selected_parts(cfg: Config) -> Iterator[tuple[int, Path, PartData, np.ndarray, np.ndarray]]:
+    """(part number, path, part, mk or None, selected boundary mask) of every selected Part file."""
     src = cfg.source
     parts = src.parts()
     mk_types = src.mk_types()
@@ -201,20 +202,30 @@ def run_parts(cfg: Config) -> None:
         raise DsphError("Mk of the particles unknown: no Part_Head.ibi4 and no -filexml", element="-onlymk")
     cfg.filter.check_mks(mk_types)
     blocks = src.blocks()
-    rows, times, zlow, fz, swl = [], [], [], [], cfg.swl
-    setup = None
     for cpart, path in parts:
         part = read_part(path, blocks)
-        ptype = part.ptype
         mk = part.mk if blocks is not None else None
-        sel = cfg.filter.mask(part.idp, ptype, mk, part.pos, part.vel) & (ptype != TYPE_FLUID)
+        sel = cfg.filter.mask(part.idp, part.ptype, mk, part.pos, part.vel) & (part.ptype != TYPE_FLUID)
         if not sel.any():
             raise DsphError("the filters select no boundary particle", file=path, element="-onlymk")
+        yield cpart, path, part, mk, sel
+
+
+def _fluid_top(part: PartData) -> float | None:
+    """z of the highest fluid particle (the still-water level of a case at rest), None without fluid."""
+    fl = part.ptype == TYPE_FLUID
+    return float(part.pos[fl, 2].max()) if fl.any() else None
+
+
+def run_parts(cfg: Config) -> None:
+    """Force per part from the Part files."""
+    rows, times, zlow, fz, swl = [], [], [], [], cfg.swl
+    setup = None
+    for cpart, path, part, mk, sel in _selected_parts(cfg):
+        ptype = part.ptype
         if setup is None:
             setup = _setup(cfg, part, ptype, sel, mk)
-            if swl is None:
-                fl = ptype == TYPE_FLUID
-                swl = float(part.pos[fl, 2].max()) if fl.any() else None
+            swl = _fluid_top(part) if swl is None else swl
         fluid = ptype == TYPE_FLUID
         h = part.head
         press = tait_pressure(part.rhop, h.b, h.rhop0, h.gamma)
@@ -273,18 +284,9 @@ def _contact(cfg: Config, times: list[float], zlow: list[float], swl: float | No
 def _lowest_points(cfg: Config) -> tuple[list[float], list[float], float | None]:
     """Part times, lowest z of the selected body and still-water level (-swl, else the highest fluid
     particle of the first part), from the Part files."""
-    blocks = cfg.source.blocks()
-    cfg.filter.check_mks(cfg.source.mk_types())
     times, zlow, swl = [], [], cfg.swl
-    for _, path in cfg.source.parts():
-        part = read_part(path, blocks)
-        ptype = part.ptype
-        sel = cfg.filter.mask(part.idp, ptype, part.mk if blocks is not None else None, part.pos,
-                              part.vel) & (ptype != TYPE_FLUID)
-        if not sel.any():
-            raise DsphError("the filters select no boundary particle", file=path, element="-onlymk")
-        if swl is None and (ptype == TYPE_FLUID).any():
-            swl = float(part.pos[ptype == TYPE_FLUID, 2].max())
+    for _, _, part, _, sel in _selected_parts(cfg):
+        swl = _fluid_top(part) if swl is None else swl
         times.append(part.time)
         zlow.append(float(part.pos[sel, 2].min()))
     return times, zlow, swl

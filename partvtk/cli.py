@@ -15,14 +15,14 @@ from pathlib import Path
 
 import numpy as np
 
+from dsph import vtkio
 from dsph.errors import DsphError, cli_entry
 from dsph.files import PartData, read_part
-from dsph import vtkio
-from partvtk import csvout
 from dsph.toolargs import CommonOptions, Option, OptionReader, tool_main
 from dsph.tooldata import DataSource
 from dsph.toolselect import ParticleFilter
 from dsph.toolvars import DEFAULT_VARS, VARIABLES, parse_vars, particle_columns
+from partvtk import csvout
 
 PROG = "partvtk"
 # Output option -> file extension of its per-part files (None: one file for all parts).
