@@ -1,0 +1,67 @@
+"""Build and run the validation cases in-process: gencase -> dualsphysics -> Part files.
+
+The Def files beside this module are tiny 2-D cases; the resolution comes from ``gencase -dp``
+and run lengths from the solver's command line (``-tmax``, ``-tout``), so one Def serves the
+default (coarse, short) test and the slow (finer, longer) run.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from dsph import read_part, read_part_out
+from dsph.casexml import read_casexml
+from gencase.cli import main as gencase_main
+from solver.cli import main as solver_main
+
+HERE = Path(__file__).resolve().parent
+
+
+def build(name: str, outdir: Path, dp: float | None = None) -> Path:
+    """Run gencase on ``validation_cases/<name>_Def.xml``; returns the case path ``outdir/Case``."""
+    case = Path(outdir) / "Case"
+    argv = [str(HERE / f"{name}_Def.xml"), str(case), "-save:-vtkcells,-vtkfreept"]
+    if dp is not None:
+        argv.append(f"-dp:{dp}")
+    rc = gencase_main(argv)
+    assert rc == 0, f"gencase failed on {name} (rc={rc})"
+    return case
+
+
+def solve(case: Path, outdir: Path, *options: str) -> int:
+    """Run the solver on ``case`` (path without extension) into ``outdir``; returns its exit code."""
+    return solver_main([str(case), str(outdir), "-ompthreads:0", "-svres:0", *options])
+
+
+def parts(outdir: Path) -> list:
+    """All ``data/Part_NNNN.bi4`` of a run as ``dsph.files.PartData``, in PART order."""
+    return [read_part(p) for p in sorted((Path(outdir) / "data").glob("Part_[0-9][0-9][0-9][0-9].bi4"))]
+
+
+def excluded(outdir: Path) -> list:
+    """The excluded particles of a run, one ``dsph.files.PartOutPart`` per PART with exclusions."""
+    return read_part_out(Path(outdir) / "data" / "PartOut_000.obi4").parts
+
+
+def constants(case: Path):
+    """The Case.xml constants (``dsph.casexml.Constants``: dp, h, b, gamma, rhop0, gravity, ...)."""
+    return read_casexml(Path(str(case) + ".xml")).constants
+
+
+def fluid_mask(part, case: Path) -> np.ndarray:
+    """Fluid particles of ``part`` (by Idp, from the Case.xml block table)."""
+    cx = read_casexml(Path(str(case) + ".xml"))
+    return cx.type_of_ids(part.idp) == 3
+
+
+def tait(rho: np.ndarray, rho0: float, b: float, gamma: float) -> np.ndarray:
+    """Tait equation of state :math:`p=B[(\\rho/\\rho_0)^\\gamma-1]` (solver-numerics §1.4), float64."""
+    return b * ((np.asarray(rho, dtype=np.float64) / rho0) ** gamma - 1.0)
+
+
+def by_idp(part, ids: np.ndarray) -> np.ndarray:
+    """Row index in ``part`` of every id in ``ids`` (all must be present)."""
+    order = np.argsort(part.idp)
+    k = np.searchsorted(part.idp, ids, sorter=order)
+    return order[k]
