@@ -12,13 +12,13 @@ import numpy as np
 from numba import njit, prange
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def tait_pressure(rho: np.float32, rho0: np.float32, b: np.float32, gamma: np.float32) -> np.float32:
     """Pressure of one particle, :math:`B[(\\rho/\\rho_0)^\\gamma-1]`, all in float32."""
     return b * ((rho / rho0) ** gamma - np.float32(1.0))
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def compute_pressure(rho: np.ndarray, n: int, rho0: np.float32, b: np.float32, gamma: np.float32,
                      press: np.ndarray) -> None:
     """Fill ``press[:n]`` with the Tait pressure of ``rho[:n]`` (float32 in, float32 out)."""

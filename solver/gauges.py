@@ -42,7 +42,7 @@ from solver.viscosity import artificial_coef
 TYPE_FLUID = 3
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _cell_range(x, y, z, mapmin, scell, ncx, ncy, ncz, dim3):
     """Cell ranges (x0, x1, y0, y1, z0, z1) around a point; empty when the point is far outside."""
     cx = int(math.floor((x - mapmin[0]) / scell))
@@ -52,7 +52,7 @@ def _cell_range(x, y, z, mapmin, scell, ncx, ncy, ncz, dim3):
             max(cz - 1, 0), min(cz + 1, ncz - 1))
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def point_sums(points, pos, vel, rho, ptype, mass, beginf, mapmin, scell, ncx, ncy, ncz, h, awen, dim3, out):
     """Per point: [sum m V W, sum V W, sum V W v (3)] over fluid particles within 2h (Wendland)."""
     fourh2 = np.float32(2.0 * h) ** 2
@@ -91,7 +91,7 @@ def point_sums(points, pos, vel, rho, ptype, mass, beginf, mapmin, scell, ncx, n
         out[i, 4] = s2
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def boundary_force(sel, pos, vel, rho, press, ptype, mass, massb, beginf, mapmin, scell, ncx, ncy, ncz, h,
                    bwenh, eta2, cs0, alpha, dim3, out):
     """Acceleration of each selected boundary particle from fluid neighbours (pressure + artificial

@@ -28,7 +28,7 @@ def pack_domain(mapmin, mapmax, movlimit: float, posy2d: float, rhoout: tuple[fl
     return np.array([*mapmin, *size, movlimit, posy2d, rhoout[0], rhoout[1], rho0], dtype=np.float64)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def update_pos(p, x0, y0, z0, dx, dy, dz, outrho, pos, outcode, dom, dim3):
     """Move particle ``p`` from (x0, y0, z0) by (dx, dy, dz) and flag it if excluded [UpdatePos].
 
@@ -57,7 +57,7 @@ def update_pos(p, x0, y0, z0, dx, dy, dz, outrho, pos, outcode, dom, dim3):
     pos[p, 2] = z
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def update_bound_density(npb, dtmul, rho_base, ar, rho0, vel, rho):
     """Boundary density :math:`\\max(\\rho_0, \\rho^{base}+\\Delta t\\,\\dot\\rho)`, velocity zeroed
     (Verlet both steps with ``dtmul`` = 2dt or dt; symplectic predictor with dt/2)
@@ -70,7 +70,7 @@ def update_bound_density(npb, dtmul, rho_base, ar, rho0, vel, rho):
         vel[p, 2] = 0.0
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def verlet_fluid(npb, npt, dt, dtmul, dom, grav, pos, vel, rho, vel_base, rho_base, ace, ar, ptype,
                  shift, outcode, vel_new, rho_new, dim3, floating, use_shift):
     """Verlet update of the fluid block [ComputeVerletVarsFluid] (solver-numerics §3.2).
@@ -111,7 +111,7 @@ def verlet_fluid(npb, npt, dt, dtmul, dom, grav, pos, vel, rho, vel_base, rho_ba
         rho_new[p] = rnew
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def symplectic_predictor(npb, npt, dt, dom, grav, pos_pre, vel_pre, rho_pre, ace, ar, ptype, pos, vel,
                          rho, outcode, dim3, floating):
     """Symplectic predictor [ComputeSymplecticPre] (solver-numerics §3.3), half step from state n.
@@ -150,7 +150,7 @@ def symplectic_predictor(npb, npt, dt, dom, grav, pos_pre, vel_pre, rho_pre, ace
         rho[p] = rnew
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def symplectic_corrector(npb, npt, dt, dom, grav, pos_pre, vel_pre, rho_pre, ace, ar, ptype, shift, pos,
                          vel, rho, outcode, dim3, floating, use_shift):
     """Symplectic corrector [ComputeSymplecticCorr] (solver-numerics §3.3), full step from state n.

@@ -72,7 +72,7 @@ def pack_constants(*, h: float, kernel: int, dim3: bool, cs0: float, visco: floa
     return c
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def kernel_fac(rr2, cte, kernel):
     """:math:`F=\\frac1r\\frac{dW}{dr}` of the chosen kernel (float32, :mod:`dsph.kernels`)."""
     if kernel == KERNEL_WENDLAND:
@@ -80,7 +80,7 @@ def kernel_fac(rr2, cte, kernel):
     return cubic_fac(rr2, cte[C_H], cte[C_KB], cte[C_KC], cte[C_KD])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pos, vel, rho, press, ptype, mass,
                  cte, acc, dim3, kernel, visco_kind, ddt, floating, boundp2):
     """Sum the contributions of particles ``b0..b1`` (one contiguous cell strip) on particle a.
@@ -184,7 +184,7 @@ def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pos, vel, rho,
     return acx, acy, acz, arp, dl, visc, cancel
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _bound_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pos, vel, rho, ptype, mass, cte, arp, visc,
                  dim3, kernel, floating):
     """Continuity (§2.8) and viscous dt term of boundary particle a from fluid/floating b0..b1.
@@ -248,7 +248,7 @@ def make_passes(dim3: bool, kernel: int, visco_kind: int, ddt: int, floating: bo
 
 
 def _build_passes(dim3, kernel, visco_kind, ddt, floating):
-    @njit(cache=True, parallel=True)
+    @njit(cache=True, parallel=True, error_model="numpy")
     def fluid_pass(npb, npt, pos, vel, rho, press, ptype, mass, cell, beginb, beginf, ncx, ncy, ncz,
                    cte, ace, ar, viscdt):
         zero = np.float32(0.0)
@@ -295,7 +295,7 @@ def _build_passes(dim3, kernel, visco_kind, ddt, floating):
             ar[a] = arp
             viscdt[a] = max(ff[5], fb[5])
 
-    @njit(cache=True, parallel=True)
+    @njit(cache=True, parallel=True, error_model="numpy")
     def bound_pass(npb, pos, vel, rho, ptype, mass, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt):
         zero = np.float32(0.0)
         for a in prange(npb):

@@ -16,7 +16,7 @@ import numpy as np
 from numba import njit, prange
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def compute_cells(pos: np.ndarray, n: int, mapmin: np.ndarray, scell: float, ncx: int, ncy: int,
                   ncz: int, cell: np.ndarray) -> None:
     """Cell (cx, cy, cz) of each of the first ``n`` particles, clipped to the map grid."""
@@ -29,7 +29,7 @@ def compute_cells(pos: np.ndarray, n: int, mapmin: np.ndarray, scell: float, ncx
         cell[p, 2] = min(max(cz, 0), ncz - 1)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def cell_domain(npb: int, npt: int, cell: np.ndarray) -> np.ndarray:
     """DualSPHysics' cell domain: (3, 2) array of the first and last cell per axis (§7).
 
@@ -57,7 +57,7 @@ def cell_domain(npb: int, npt: int, cell: np.ndarray) -> np.ndarray:
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def counting_sort(npb: int, npt: int, cell: np.ndarray, outcode: np.ndarray, ncx: int, ncy: int,
                   ncz: int, perm: np.ndarray, beginb: np.ndarray, beginf: np.ndarray) -> int:
     """Stable counting sort of particles ``[0, npt)`` into boxes (solver-numerics §7).

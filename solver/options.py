@@ -40,6 +40,7 @@ Run options:
   -ompthreads:<n>         number of threads (0: all cores)
   -name <case> -dirout <dir> -runname <name> -dirdataout <sub>   paths ('.' = no data subfolder)
   -nsteps:<n>             stop after n steps
+  -cfl:<c>                CFL number (overrides <cflnumber> of the constants)
   -partbegin:<n> <dir>    restart from <dir>/Part_<n>.bi4
   -sv:<list>              outputs: none, binx, info, csv, vtk (binx+info default)
   -svres[:0/1]            write Run.csv (default 1)
@@ -64,6 +65,7 @@ class RunOptions:
     sv_binx: bool = True
     sv_info: bool = True
     overrides: dict = field(default_factory=dict)
+    cfl: float | None = None
     help: bool = False
 
 
@@ -133,6 +135,13 @@ def parse(argv: list[str]) -> RunOptions:
                 raise DsphError("only -cellmode:full (2h cells) is supported", element=elem)
         elif word == "ompthreads":
             o.threads = _int(texts, elem, lo=0)
+        elif word == "cfl":
+            try:
+                o.cfl = float(texts[0])
+            except (IndexError, ValueError):
+                raise DsphError("expected -cfl:<c> with 0 < c <= 1", element=elem) from None
+            if not 0 < o.cfl <= 1:
+                raise DsphError("expected -cfl:<c> with 0 < c <= 1", element=elem)
         elif word == "nsteps":
             o.nsteps = _int(texts, elem, lo=0)
         elif word == "name":

@@ -103,6 +103,8 @@ def run(opts: RunOptions) -> int:
             case.np, case.nfixed, case.nmoving, case.nfloat, case.nfluid):
         raise DsphError("Particle number does not match the case XML", file=str(bi4_file), element="CaseNp")
     cfg = RunConfig.build(case, params, head.case_pos_min, head.case_pos_max)
+    if opts.cfl is not None:
+        cfg.cfl = opts.cfl
     nthreads = opts.threads or numba.config.NUMBA_NUM_THREADS
     numba.set_num_threads(min(nthreads, numba.config.NUMBA_NUM_THREADS))
     motion = None
@@ -153,7 +155,7 @@ def run(opts: RunOptions) -> int:
     cpart = int(opts.partbegin or 0)
     state = {"last_wall": _time.perf_counter(), "last_step": sim.nstep, "dts": [], "dtmodif": 0,
              "sim_start": _time.perf_counter(), "nout": dict(sim.nout), "maxcells": 0,
-             "first_step": sim.nstep}
+             "first_step": sim.nstep, "cpu_start": _time.process_time()}
 
     def save_part(cp: int) -> None:
         st = sim.state
@@ -242,6 +244,7 @@ def run(opts: RunOptions) -> int:
             log.bar = None
     t_end = _time.perf_counter()
     sim_run = t_end - state["sim_start"]
+    sim_cpu = _time.process_time() - state["cpu_start"]
     total = t_end - t_start
     log("", f"[Simulation {'aborted' if aborted else 'finished'}  {runlog.date_str()}]")
     if aborted:
@@ -253,6 +256,7 @@ def run(opts: RunOptions) -> int:
         f"Total Runtime....................: {total:f} sec.",
         f"Compile/cache-load time..........: {compile_s:f} sec. (not in the simulation runtime)",
         f"Simulation Runtime...............: {sim_run:f} sec.",
+        f"Simulation CPU time (all threads): {sim_cpu:f} sec. (load of a shared machine shows here)",
         f"Runtime per physical second......: {sim_run / max(sim.time, 1e-300):f} sec.",
         f"Steps per second.................: {sim.nstep / max(sim_run, 1e-9):f}",
         f"Particle-steps per second........: {pss:,.0f}",

@@ -136,7 +136,10 @@ class Simulation:
         t0 = _time.perf_counter()
         self.passes = make_passes(self.dim3, self.kernel, self.visco_kind, self.ddt, self.floating)
         self.divide()
-        self.interact()
+        try:
+            self.interact()
+        except SimulationAbort:
+            pass   # bad initial data: the first step reports it, after Part_0000 is saved
         self._warm_integrators()
         self.compile_time = _time.perf_counter() - t0
         self.dtstep.dtmodif = 0

@@ -17,7 +17,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def max_norm(v: np.ndarray, i0: int, i1: int) -> float:
     """max over rows ``i0..i1`` of the Euclidean norm of ``v`` (float32 squares, as DualSPHysics)."""
     m = np.float32(0.0)
@@ -28,7 +28,7 @@ def max_norm(v: np.ndarray, i0: int, i1: int) -> float:
     return math.sqrt(m)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def max_value(v: np.ndarray, i0: int, i1: int) -> float:
     """max(0, max v[i0:i1]) (signed maximum starting from 0)."""
     m = np.float32(0.0)
@@ -57,6 +57,8 @@ class TimeStep:
 
     def compute(self, acemax: float, velmax: float, viscdtmax: float) -> float:
         """New dt from the maxima of the last interaction; raises FloatingPointError on NaN/inf."""
+        if not (math.isfinite(acemax) and math.isfinite(velmax) and math.isfinite(viscdtmax)):
+            raise FloatingPointError(f"acemax={acemax}, velmax={velmax}, viscdtmax={viscdtmax}")
         dt1 = math.sqrt(self.h / acemax) if acemax else math.inf
         dt2 = self.h / (max(self.cs0, velmax * 10.0) + self.h * viscdtmax)
         dt = self.cfl * min(dt1, dt2)

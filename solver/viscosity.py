@@ -9,7 +9,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def artificial_coef(dot: np.float32, dot_rr2: np.float32, rhoa: np.float32, rhob: np.float32,
                     alpha: np.float32, cs0: np.float32, h: np.float32, massb: np.float32) -> np.float32:
     """Monaghan (1992) artificial viscosity, returned as :math:`m_b\\Pi_{ab}`.
@@ -29,7 +29,7 @@ def artificial_coef(dot: np.float32, dot_rr2: np.float32, rhoa: np.float32, rhob
     return np.float32(0.0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def laminar_coef(rr2: np.float32, eta2: np.float32, rhoa: np.float32, rhob: np.float32, nu: np.float32,
                  dot3: np.float32, massb: np.float32) -> np.float32:
     """Lo & Shao (2002) laminar viscosity coefficient (solver-numerics §2.5).

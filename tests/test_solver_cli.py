@@ -1,0 +1,91 @@
+"""The ``dualsphysics`` command line: outputs of a short run, option handling, refusals, aborts."""
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from conftest import FIXTURES, REPO
+from dsph.files import read_case_bi4, read_part, read_part_head, read_part_info, write_case_bi4
+from solver.cli import main
+
+
+@pytest.fixture()
+def dambreak(tmp_path):
+    for ext in ("xml", "bi4"):
+        src = FIXTURES / "gencase" / "dambreak_2d" / f"Case.{ext}"
+        (tmp_path / f"Case.{ext}").write_bytes(src.read_bytes())
+    return tmp_path
+
+
+def test_short_run_writes_every_output(dambreak, capsys):
+    out = dambreak / "out"
+    assert main([str(dambreak / "Case"), str(out), "-nsteps:12", "-tout:0.0005", "-ompthreads:1",
+                 "-symplectic", "-ddt:1", "-viscoart:0.05", "-saveposdouble:1"]) == 0
+    text = (out / "Run.out").read_text()
+    for needle in ('StepAlgorithm="Symplectic"', "Visco=0.05", "DensityDiffusion=\"Molteni",
+                   "Cs0=", "DtIni=", "Compile/cache-load time", "Finished execution (code=0)."):
+        assert needle in text, needle
+    assert "Finished execution (code=0)." in capsys.readouterr().out   # Run.out is echoed
+    info = read_part_info(out / "data" / "PartInfo.ibi4")
+    assert [p.cpart for p in info.parts] == list(range(len(info.parts)))
+    assert info.parts[-1].step == 12
+    last = read_part(out / "data" / f"Part_{len(info.parts) - 1:04d}.bi4")
+    assert last.pos_double and last.np == 5351
+    assert read_part_head(out / "data" / "Part_Head.ibi4").visco_value == pytest.approx(0.05)
+    assert (out / "data" / "PartOut_000.obi4").is_file()
+    runparts = pd.read_csv(out / "RunPARTs.csv", sep=";", thousands=",", comment="#").dropna()
+    assert int(runparts["Steps"].sum()) == 12
+    run = pd.read_csv(out / "Run.csv", sep=";", thousands=",")
+    assert run["Steps"].iloc[0] == 12 and "Symplectic" in run["Configuration"].iloc[0]
+    assert not list(out.glob("**/.*.tmp"))          # every file was renamed into place
+
+
+@pytest.mark.parametrize("opt, msg", [("-gpu", "GPU"), ("-mdbc", "mDBC"), ("-shifting:full", "shifting"),
+                                      ("-viscolamsps:1e-6", "SPS"), ("-bogus", "unrecognised"),
+                                      ("-ompthreads:x", "integer")])
+def test_bad_or_unsupported_option_is_one_line(dambreak, capsys, opt, msg):
+    assert main([str(dambreak / "Case"), str(dambreak / "out"), opt]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("dualsphysics: ") and msg in err[0]
+
+
+def test_help_and_python_m():
+    r = subprocess.run([sys.executable, "-m", "solver", "-h"], capture_output=True, text=True, cwd=REPO,
+                       timeout=120)
+    assert r.returncode == 0
+    for opt in ("-ompthreads", "-nsteps", "-tmax", "-viscoart", "-ddt", "-partbegin", "-sv"):
+        assert opt in r.stdout
+
+
+def test_missing_case_file(tmp_path, capsys):
+    assert main([str(tmp_path / "Nope"), str(tmp_path)]) == 1
+    assert "Nope.xml" in capsys.readouterr().err
+
+
+def test_nan_aborts_with_diagnostic_and_keeps_part0(dambreak, capsys):
+    """A fluid particle with zero density gives an infinite acceleration: the run stops at once."""
+    data = read_case_bi4(dambreak / "Case.bi4")
+    rho = data.rhop.copy()
+    rho[1000] = 0.0
+    write_case_bi4(dambreak / "Case.bi4", data.head, data.idp, data.pos, data.vel, rho)
+    assert main([str(dambreak / "Case"), str(dambreak / "out"), "-nsteps:5"]) == 1
+    err = capsys.readouterr().err
+    assert "NaN or infinite" in err
+    assert "ABORTED" in (dambreak / "out" / "Run.out").read_text()
+    assert read_part(dambreak / "out" / "data" / "Part_0000.bi4").np == 5351
+
+
+def test_restart_from_part(dambreak):
+    """-partbegin continues from a saved part with its time and step count."""
+    out = dambreak / "out"
+    assert main([str(dambreak / "Case"), str(out), "-tmax:0.002", "-tout:0.001", "-ompthreads:1"]) == 0
+    first = read_part(out / "data" / "Part_0001.bi4")
+    out2 = dambreak / "out2"
+    assert main([str(dambreak / "Case"), str(out2), "-tmax:0.002", "-tout:0.001", "-ompthreads:1",
+                 "-partbegin:1", str(out / "data")]) == 0
+    a = read_part(out / "data" / "Part_0002.bi4")
+    b = read_part(out2 / "data" / "Part_0002.bi4")
+    assert b.step == a.step and first.step < a.step
+    np.testing.assert_allclose(b.pos[np.argsort(b.idp)], a.pos[np.argsort(a.idp)], atol=1e-6)
