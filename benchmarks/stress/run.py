@@ -10,7 +10,8 @@ Each run (:data:`RUNS`) goes through gencase and dualsphysics under a wall-clock
   Part file (what was exploding, and where, when a run fails);
 * for the still-water runs the three physical checks of :func:`still_water_checks`.
 
-A run with a ``result.json`` is not redone (``--redo``); ``results.md`` / ``results.csv`` beside this
+A run with a ``result.json`` is not redone (``--redo``; ``--recheck`` examines the finished runs
+again without rerunning them); ``results.md`` / ``results.csv`` beside this
 script list every result found. ``--only`` picks runs by name; ``--fine`` adds the fine runs
 meant for a quiet machine.
 
@@ -112,7 +113,9 @@ def last_part_state(folder: Path) -> dict[str, float]:
 def still_water_checks(folder: Path) -> dict[str, float]:
     r"""The still-water checks on every Part file after t = 0.
 
-    * ``speed_ratio``: largest fluid speed of all parts / :math:`\sqrt{g H}` (must stay below 2 %);
+    * ``speed_ratio``: largest fluid speed of the parts of the second half of the run (the settled
+      state, after the start-up transient of DBC) / :math:`\sqrt{g H}` (must stay below 2 %);
+      ``speed_ratio_all`` the same over all parts after t = 0, ``speed_ratio_last`` of the last;
     * ``bottom_pressure_ratio``: pressure at z = 0 / :math:`\rho_0 g H` - 1 (within 2 %) in the last part,
       from a least-squares line p(z) through the fluid of the middle half of the tank below its top
       two rows; pressure by Tait, :math:`p = B((\rho/\rho_0)^\gamma - 1)` (solver-numerics.md);
@@ -134,13 +137,17 @@ def still_water_checks(folder: Path) -> dict[str, float]:
         slope, p0 = np.polyfit(z[sel], p, 1)
         return float(p0 / (c["rhop0"] * g * depth) - 1.0)
 
-    speeds = []
+    times, speeds = [], []
     for part in parts[1:]:
         d = read_part(part)
+        times.append(d.time)
         speeds.append(float(np.max(np.linalg.norm(d.vel[d.ptype == 3], axis=1))))
+    times, speeds = np.array(times), np.array(speeds) / math.sqrt(g * depth)
     first, last = read_part(parts[0]), read_part(parts[-1])
-    out = {"speed_ratio": max(speeds) / math.sqrt(g * depth) if speeds else math.nan,
-           "speed_ratio_last": speeds[-1] / math.sqrt(g * depth) if speeds else math.nan,
+    settled = times >= last.time / 2
+    out = {"speed_ratio": float(speeds[settled].max()) if settled.any() else math.nan,
+           "speed_ratio_all": float(speeds.max()) if speeds.size else math.nan,
+           "speed_ratio_last": float(speeds[-1]) if speeds.size else math.nan,
            "bottom_pressure_ratio0": bottom_ratio(first), "bottom_pressure_ratio": bottom_ratio(last),
            "final_time_s": last.time}
     out["still_water_pass"] = bool(out["speed_ratio"] < STILL_SPEED_TOL
@@ -148,12 +155,28 @@ def still_water_checks(folder: Path) -> dict[str, float]:
     return out
 
 
-def run_one(run: Run, workdir: Path, threads: int, redo: bool) -> dict:
-    """Gencase and solver of one stress run, then what it left behind; kept in ``result.json``."""
+def run_one(run: Run, workdir: Path, threads: int, redo: bool, recheck: bool = False) -> dict:
+    """Gencase and solver of one stress run, then what it left behind; kept in ``result.json``.
+
+    ``redo`` runs every step again; ``recheck`` only examines the output of a finished run again
+    (its run record, date, load and ending kept).
+    """
     folder = workdir / run.name
     result_file = folder / "result.json"
-    if result_file.exists() and not redo:
-        return json.loads(result_file.read_text())
+    old = json.loads(result_file.read_text()) if result_file.exists() else None
+    if old and not redo:
+        if not recheck:
+            return old
+        row = old
+    else:
+        row = _execute(run, folder, threads, redo)
+    row |= examine(run, folder, row["status"] == "ok")
+    result_file.write_text(json.dumps(row, indent=1))
+    return row
+
+
+def _execute(run: Run, folder: Path, threads: int, redo: bool) -> dict:
+    """Gencase and solver of one run under its time limit; how it ended, from Run.csv."""
     folder.mkdir(parents=True, exist_ok=True)
     row: dict = {"name": run.name, "meaning": run.meaning, "dp": run.dp, "options": " ".join(run.options),
                  "threads": threads, "timeout_s": run.timeout_s,
@@ -170,15 +193,18 @@ def run_one(run: Run, workdir: Path, threads: int, redo: bool) -> dict:
     if (folder / "Run.csv").exists():
         info = pipeline.run_info(folder)
         row |= {k: info[k] for k in ("np", "steps", "tsim_s", "physical_time_s", "parts_out")}
-    row["dtmin_hits"] = _dtmin_hits(folder / "Run.out")
-    row |= last_part_state(folder)
-    bad = pipeline.nonfinite_outputs(folder)
-    row["nonfinite_outputs"] = "; ".join(bad)
-    if res.ok and run.def_file == STILL:
-        row |= still_water_checks(folder)
-    row["disk_MB"] = pipeline.disk_usage(folder) / 1e6
-    result_file.write_text(json.dumps(row, indent=1))
     return row
+
+
+def examine(run: Run, folder: Path, ok: bool) -> dict:
+    """What a run left behind: DtMin hits, last Part state, NaN/inf outputs, still-water checks, disk."""
+    out: dict = {"dtmin_hits": _dtmin_hits(folder / "Run.out")}
+    out |= last_part_state(folder)
+    out["nonfinite_outputs"] = "; ".join(pipeline.nonfinite_outputs(folder))
+    if ok and run.def_file == STILL:
+        out |= still_water_checks(folder)
+    out["disk_MB"] = pipeline.disk_usage(folder) / 1e6
+    return out
 
 
 def _dtmin_hits(run_out: Path) -> float:
@@ -190,8 +216,8 @@ def _dtmin_hits(run_out: Path) -> float:
 
 COLUMNS = ["name", "meaning", "dp", "options", "np", "steps", "physical_time_s", "tsim_s", "threads",
            "load_before", "status", "parts_out", "dtmin_hits", "nonfinite_outputs", "fluid_vmax",
-           "fluid_rho_min", "fluid_rho_max", "speed_ratio", "bottom_pressure_ratio0", "bottom_pressure_ratio",
-           "still_water_pass", "disk_MB"]
+           "fluid_rho_min", "fluid_rho_max", "speed_ratio_all", "speed_ratio", "bottom_pressure_ratio0",
+           "bottom_pressure_ratio", "still_water_pass", "disk_MB"]
 
 
 def write_table(rows: list[dict]) -> pd.DataFrame:
@@ -222,7 +248,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--fine", action="store_true", help="also the fine runs (for a quiet machine)")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--workdir", type=Path, default=pipeline.REPO / "build" / "stress")
-    ap.add_argument("--redo", action="store_true")
+    ap.add_argument("--redo", action="store_true", help="run again even where a result exists")
+    ap.add_argument("--recheck", action="store_true",
+                    help="examine the finished runs again (new checks), without rerunning their steps")
     ap.add_argument("--table-only", action="store_true")
     a = ap.parse_args(argv)
     names = set(filter(None, a.only.split(",")))
@@ -233,7 +261,7 @@ def main(argv: list[str] | None = None) -> int:
         for run in RUNS:
             if (names and run.name not in names) or (not names and run.fine and not a.fine):
                 continue
-            r = run_one(run, a.workdir, a.threads, a.redo)
+            r = run_one(run, a.workdir, a.threads, a.redo, a.recheck)
             print(f"{run.name}: {r['status']}; steps {r.get('steps', math.nan):g}, "
                   f"non-finite outputs: {r['nonfinite_outputs'] or 'none'}", flush=True)
     rows = [json.loads(f.read_text()) for f in sorted(a.workdir.glob("*/result.json"))]

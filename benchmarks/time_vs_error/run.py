@@ -17,8 +17,9 @@ DualSPHysics reference runs); the fall's centre from FloatingInfo at every PART 
 Variants (:data:`VARIANTS`) change the solver through its command-line options or the case constants.
 Every run lives in ``<workdir>/<case>/<variant>_dp<dp>/`` and leaves ``result.json``; a finished step
 (gencase, solver, post tool) is not redone, and a run with a good result not at all (``--redo``
-forces both). The table of every result found is written to
-``results.csv`` / ``results.md`` and the figure to ``time_vs_error.png`` beside this script.
+forces both; ``--recheck`` computes the errors of finished runs again). The table of every result
+found is written to ``results.csv`` / ``results.md`` and the figure to ``time_vs_error.png`` beside
+this script.
 
 Usage::
 
@@ -135,14 +136,31 @@ def _floating_mass(case_xml: Path) -> float:
 
 
 def run_one(case: Case, variant: str, dp: float, workdir: Path, threads: int, timeout_s: float,
-            redo: bool) -> dict:
-    """Gencase, solver, post tool and errors of one run; the result is kept in ``result.json``."""
+            redo: bool, recheck: bool = False) -> dict:
+    """Gencase, solver, post tool and errors of one run; the result is kept in ``result.json``.
+
+    ``redo`` runs every step again; ``recheck`` computes the errors of a finished run again (its run
+    record, date and load kept).
+    """
     folder = run_folder(workdir, case, variant, dp)
     result_file = folder / "result.json"
-    if result_file.exists() and not redo:
-        row = json.loads(result_file.read_text())
-        if row["status"] == "ok":
-            return row
+    old = json.loads(result_file.read_text()) if result_file.exists() else None
+    if old and old["status"] == "ok" and not redo:
+        if not recheck:
+            return old
+        row = old
+    else:
+        row = _execute(case, variant, dp, folder, threads, timeout_s, redo)
+    if row["status"] == "ok":
+        row.update(errors(case, folder))
+    row["disk_MB"] = pipeline.disk_usage(folder) / 1e6
+    result_file.write_text(json.dumps(row, indent=1))
+    return row
+
+
+def _execute(case: Case, variant: str, dp: float, folder: Path, threads: int, timeout_s: float,
+             redo: bool) -> dict:
+    """The steps of one run (finished ones skipped unless ``redo``); its record without the errors."""
     folder.mkdir(parents=True, exist_ok=True)
     var = VARIANTS[variant]
     row: dict = {"case": case.name, "variant": variant, "dp": dp, "threads": threads,
@@ -163,10 +181,6 @@ def run_one(case: Case, variant: str, dp: float, workdir: Path, threads: int, ti
     if (folder / "Run.csv").exists():
         info = pipeline.run_info(folder)
         row.update({k: info[k] for k in ("np", "steps", "tsim_s", "parts_out")})
-    if row["status"] == "ok":
-        row.update(errors(case, folder))
-    row["disk_MB"] = pipeline.disk_usage(folder) / 1e6
-    result_file.write_text(json.dumps(row, indent=1))
     return row
 
 
@@ -282,6 +296,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--timeout", type=float, default=3600, help="wall-clock limit of each step [s]")
     ap.add_argument("--workdir", type=Path, default=pipeline.REPO / "build" / "time_vs_error")
     ap.add_argument("--redo", action="store_true", help="run again even where a result exists")
+    ap.add_argument("--recheck", action="store_true",
+                    help="examine the finished runs again (new checks), without rerunning their steps")
     ap.add_argument("--table-only", action="store_true",
                     help="no new runs: table and figure of the results found")
     a = ap.parse_args(argv)
@@ -289,7 +305,8 @@ def main(argv: list[str] | None = None) -> int:
         for name in a.cases.split(","):
             for dp in sorted((float(s) for s in a.dp.split(",")), reverse=True):
                 for variant in a.variants.split(","):
-                    r = run_one(CASES[name], variant, dp, a.workdir, a.threads, a.timeout, a.redo)
+                    r = run_one(CASES[name], variant, dp, a.workdir, a.threads, a.timeout, a.redo,
+                                a.recheck)
                     print(f"{name} {variant} dp {dp:g}: {r['status']}, "
                           f"{r.get('tsim_s', math.nan):.1f} s, {CASES[name].errors[0]} "
                           f"{r.get(CASES[name].errors[0], math.nan):.4g}", flush=True)
