@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import EXAMPLES, REFDATA, REPO
+from conftest import EXAMPLES, FIXTURES, REFDATA, REPO
 from dsph.casexml import read_casexml
 from dsph.files import read_float_info, read_part
 
@@ -274,3 +274,69 @@ def test_study_cylinder_reaches_the_surface_at_2_95_m_s_and_0_301_s(study_fall, 
         print(f"\nstudy cylinder dp 0.01: contact at {t_contact:.4f} s, ballistic speed {v_contact:.3f} "
               f"m/s, SPH speed there {-np.interp(t_contact, t, vz):.3f} m/s (force from {-pen[k + 1]:.4f} m "
               "above)")
+
+
+# ---------------------------------------------------------------------------------------------
+# the real DualSPHysics run of fixtures/solver/cylinder_fall_2d, through the water impact
+
+@pytest.fixture(scope="module")
+def fixture_fall(tmp_path_factory):
+    """Our solver on the real GenCase's cylinder_fall_2d until PART 3 (t = 0.15 s, after the
+    impact at ~0.14 s)."""
+    out = tmp_path_factory.mktemp("fixture_fall")
+    src = FIXTURES / "gencase" / "cylinder_fall_2d"
+    for ext in ("xml", "bi4"):
+        (out / f"Case.{ext}").write_bytes((src / f"Case.{ext}").read_bytes())
+    return simulate(out / "Case", "-tmax:0.15")
+
+
+def test_impact_matches_real_dualsphysics(fixture_fall):
+    """PartFloatInfo of PARTs 0-3 against the real one (DualSPHysics 5.4.355 CPU, 1 thread):
+    same steps, times within 1e-6 relative (float32 dt), centre within 1e-6 m (dp/10^4),
+    velocities within 1e-4 m/s and rad/s, fluid force on the body within 1e-4 relative
+    (84.3 N/m at PART 3, under water)."""
+    real = read_float_info(FIXTURES / "solver" / "cylinder_fall_2d" / "data" / "PartFloatInfo.ibi4")
+    ours = read_float_info(fixture_fall / "data" / "PartFloatInfo.ibi4")
+    assert len(ours.parts) == 4
+    assert real.parts[3].fluforcelin[0, 2] > 80, "fixture: PART 3 is after the impact"
+    for name in ("mkbound", "beginp", "countp", "mass", "massp"):
+        np.testing.assert_array_equal(getattr(ours.head, name), getattr(real.head, name), err_msg=name)
+    for o, r in zip(ours.parts, real.parts):
+        assert (o.cpart, o.step) == (r.cpart, r.step)
+        assert o.time == pytest.approx(r.time, rel=1e-6)
+        np.testing.assert_allclose(o.center, r.center, atol=1e-6, err_msg=f"centre, PART {o.cpart}")
+        np.testing.assert_allclose(o.fvel, r.fvel, atol=1e-4, err_msg=f"fvel, PART {o.cpart}")
+        np.testing.assert_allclose(o.fomega, r.fomega, atol=1e-4, err_msg=f"fomega, PART {o.cpart}")
+        np.testing.assert_allclose(o.fluforcelin[0, 2], r.fluforcelin[0, 2], rtol=1e-4, atol=1e-6)
+
+
+@pytest.mark.xfail(strict=True, reason="solver/runner.py run() passes case.nfloat (floating particles, 97) "
+                   "to dsph.parameters.format_runout(floating_count=...), which prints it as FloatingCount; "
+                   "DualSPHysics prints the number of bodies (len(case.blocks_of('floating')) = 1)")
+def test_run_out_floating_count_is_the_number_of_bodies(fixture_fall):
+    """Run.out's ``FloatingCount=`` counts bodies (the real Run.out: 1, with 97 floating particles)."""
+    real = (FIXTURES / "solver" / "cylinder_fall_2d" / "Run.out").read_text()
+    ours = (fixture_fall / "Run.out").read_text()
+    want = re.findall(r"^FloatingCount=.*$", real, re.M)
+    assert want == ["FloatingCount=1"]
+    assert re.findall(r"^FloatingCount=.*$", ours, re.M) == want
+
+
+@pytest.mark.xfail(strict=True, reason="solver/runner.py run() starts PartMotionRef.ibi4 only when the case "
+                   "has moving bodies (motion is not None); DualSPHysics writes it for floating bodies too "
+                   "(bi4-and-tools.md 2.7, fixtures/solver/cylinder_fall_2d/data/PartMotionRef.ibi4), and "
+                   "floatinginfo needs it for the default motion columns")
+def test_floatinginfo_motion_columns_as_the_real_tool(fixture_fall, tmp_path):
+    """Plain ``floatinginfo -dirdata data -savedata X`` (motion columns on, as the fixture's call)
+    on our run gives the real FloatingMotion_mk60.csv of PARTs 0-3: same columns; positions
+    within 1e-6 m, velocities 1e-5 m/s (rad/s), pitch 1e-4 deg, forces and accelerations 1e-3
+    relative (PART 3 is under water)."""
+    ok(tool("floatinginfo", "-dirdata", fixture_fall / "data", "-savedata", tmp_path / "FloatingMotion"))
+    real = pd.read_csv(FIXTURES / "tools" / "cylinder_fall_2d" / "FloatingMotion_mk60.csv", sep=";")
+    ours = pd.read_csv(tmp_path / f"FloatingMotion_mk{MK}.csv", sep=";")
+    assert list(ours.columns) == list(real.columns) and len(ours) == 4
+    tol = {"[m]": (0, 1e-6), "[m/s]": (0, 1e-5), "[rad/s]": (0, 1e-5), "[deg]": (0, 1e-4)}
+    for col in (c for c in real.columns if c.strip() and c not in ("part", "time [s]")):
+        rtol, atol = tol.get(col.split(" ")[-1], (1e-3, 1e-3))
+        np.testing.assert_allclose(ours[col].astype(float), real[col].iloc[:4].astype(float), rtol=rtol,
+                                   atol=atol, err_msg=col)
