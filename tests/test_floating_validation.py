@@ -340,3 +340,111 @@ def test_floatinginfo_motion_columns_as_the_real_tool(fixture_fall, tmp_path):
         rtol, atol = tol.get(col.split(" ")[-1], (1e-3, 1e-3))
         np.testing.assert_allclose(ours[col].astype(float), real[col].iloc[:4].astype(float), rtol=rtol,
                                    atol=atol, err_msg=col)
+
+
+# ---------------------------------------------------------------------------------------------
+# 6. Run.out tells the user what each body really is once rasterised
+
+NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+
+def body_report_numbers(run_out: str, mk: int) -> list[float]:
+    """Numbers of Run.out's report of body ``mk``: the first line naming ``mk=<mk>`` (or
+    ``mk <mk>``, ``Mk:<mk>``) and the indented lines under it."""
+    lines = run_out.splitlines()
+    start = [i for i, s in enumerate(lines) if re.search(rf"\bmk\s*[=:]?\s*{mk}\b", s, re.I)]
+    assert start, f"Run.out names no body mk={mk}"
+    i = start[0]
+    block = [lines[i]]
+    for s in lines[i + 1:]:
+        if not s.startswith((" ", "\t")) or not s.strip():
+            break
+        block.append(s)
+    return [float(v) for v in NUMBER.findall("\n".join(block))]
+
+
+@pytest.mark.xfail(strict=True, reason="solver/runner.py run() logs no per-body data: Run.out has only "
+                   "FloatingCount and the particle summary, not each body's massbody, masspart, centre "
+                   "and inertia as used (issue 'Floating rigid bodies and floatinginfo', item 6)")
+@pytest.mark.parametrize("run_name", ["free_fall", "study_fall"])
+def test_run_out_reports_mass_centre_and_inertia_of_each_body(run_name, request):
+    """For body mk 60, Run.out gives the massbody, masspart, centre and inertia tensor the solver
+    uses: the values of Case.xml (%g-rounded: 1e-4 relative).  The study cylinder at dp 0.01
+    weighs 6.05 kg/m once rasterised (121 particles), not pi r^2 rho = 4.75 kg/m."""
+    run = request.getfixturevalue(run_name)
+    fd = body(run / "Case.xml").floating
+    got = body_report_numbers((run / "Run.out").read_text(), MK)
+    want = [fd.massbody, fd.masspart, *fd.center, *np.ravel(fd.inertia)]
+    zero = 1e-9 * max(abs(v) for v in want)           # round-off off-diagonals (1e-20) may print as 0
+    for v in want:
+        assert any(math.isclose(v, g, rel_tol=1e-4, abs_tol=zero) for g in got), \
+            f"{v:g} not in the body report {got}"
+    if run_name == "study_fall":
+        assert fd.massbody == pytest.approx(121 * 0.01 ** 2 * 500, rel=1e-9)
+
+
+# ---------------------------------------------------------------------------------------------
+# 5. bad input: one line, exit 1, from the tool that should catch it
+
+FREE_BODY = '<floating mkbound="50" rhopbody="500" />'
+
+
+def test_gencase_refuses_a_floating_mk_that_is_not_a_boundary_block(tmp_path):
+    """The floating mkbound 5 names the water's mk (setmkfluid 5), no boundary block."""
+    def_xml = variant(CASES / "FreeFall2D_Def.xml", tmp_path / "Bad_Def.xml",
+                      ('<setmkfluid mk="0" />', '<setmkfluid mk="5" />'),
+                      (FREE_BODY, '<floating mkbound="5" rhopbody="500" />'))
+    refused(tool("gencase", def_xml.with_suffix(""), tmp_path / "out" / "Case"), "gencase", "Bad_Def.xml:",
+            "mkbound 5")
+    assert not (tmp_path / "out" / "Case.xml").exists()
+
+
+def test_gencase_refuses_a_body_with_no_particles(tmp_path):
+    """The box of mkbound 50 is drawn, then wholly overwritten by water: the body has 0 particles."""
+    water = ('<setmkfluid mk="0" />\n<drawbox><boxfill>solid</boxfill><point x="0.0" y="-0.1" z="0.0" />'
+             '<size x="0.1" y="0.2" z="0.06" /></drawbox>\n</mainlist>')
+    def_xml = variant(CASES / "FreeFall2D_Def.xml", tmp_path / "Empty_Def.xml", ("</mainlist>", water))
+    refused(tool("gencase", def_xml.with_suffix(""), tmp_path / "out" / "Case"), "gencase", "Empty_Def.xml:",
+            "mkbound 50")
+    assert not (tmp_path / "out" / "Case.xml").exists()
+
+
+def test_dualsphysics_refuses_a_singular_inertia_with_free_rotation(tmp_path):
+    """I_yy = 0 with rotation about y free (2-D): alpha = I^-1 tau has no value.  GenCase
+    copies a given inertia; the solver must refuse before it writes any PART."""
+    def_xml = variant(CASES / "FreeFall2D_Def.xml", tmp_path / "Sing_Def.xml",
+                      (FREE_BODY, '<floating mkbound="50" rhopbody="500"><inertia x="1" y="0" z="1" />'
+                                  '</floating>'))
+    case = build(def_xml, tmp_path)
+    refused(tool("dualsphysics", case, tmp_path, "-nsteps:2"), "dualsphysics", "Case.xml", "inertia")
+    assert not (tmp_path / "data" / "Part_0000.bi4").exists()
+
+
+@pytest.mark.xfail(strict=True, reason="solver/floating.py FloatingSystem.__init__ refuses det(I0) == 0 for "
+                   "every body, also when the singular directions cannot rotate: 2-D locks rotation about "
+                   "x and z (only I_yy is used, spec solver-numerics.md 4.2-4.3), and rotationDOF can lock "
+                   "axes; a 2-D one-row plate (I_xx = 0) cannot be simulated")
+@pytest.mark.parametrize("edit", [
+    ('<size x="0.1" y="0.2" z="0.06" />\n                    </drawbox>\n                </mainlist>',
+     '<size x="0.1" y="0.2" z="0" />\n                    </drawbox>\n                </mainlist>'),
+    (FREE_BODY, '<floating mkbound="50" rhopbody="500"><inertia x="1" y="0" z="1" />'
+                '<rotationDOF x="0" y="0" z="0" /></floating>')], ids=["2d-plate", "rotation-locked"])
+def test_singular_inertia_without_that_rotation_runs(tmp_path, edit):
+    """A body whose inertia is singular only about axes it cannot turn about falls freely."""
+    case = build(variant(CASES / "FreeFall2D_Def.xml", tmp_path / "Plate_Def.xml", edit), tmp_path)
+    run = simulate(case, "-tmax:0.01")
+    rec = read_float_info(run / "data" / "PartFloatInfo.ibi4").parts[-1]
+    assert rec.fvel[0, 2] == pytest.approx(-9.81 * rec.time, rel=1e-6)
+
+
+def test_floatinginfo_refuses_the_partfloatinfo_of_another_case(free_fall, tmp_path):
+    """-filexml names a different case: another body layout (the box in water), or the same
+    layout with another mass (rhopbody 1000)."""
+    box = build(CASES / "FloatingBox2D_Def.xml", tmp_path / "box")
+    heavy = build(variant(CASES / "FreeFall2D_Def.xml", tmp_path / "Heavy_Def.xml",
+                          (FREE_BODY, '<floating mkbound="50" rhopbody="1000" />')), tmp_path / "heavy")
+    for other in (box, heavy):
+        r = tool("floatinginfo", "-dirdata", free_fall / "data", "-savemotion:0", "-filexml",
+                 other.with_suffix(".xml"), "-savedata", tmp_path / "csv" / "F")
+        refused(r, "floatinginfo", "PartFloatInfo.ibi4", "case")
+    assert not (tmp_path / "csv").exists()
