@@ -448,3 +448,17 @@ def test_floatinginfo_refuses_the_partfloatinfo_of_another_case(free_fall, tmp_p
                  other.with_suffix(".xml"), "-savedata", tmp_path / "csv" / "F")
         refused(r, "floatinginfo", "PartFloatInfo.ibi4", "case")
     assert not (tmp_path / "csv").exists()
+
+
+@pytest.mark.xfail(strict=True, reason="floatinginfo/cli.py _check_case compares only (mkbound, begin, "
+                   "count, mass) of the bodies; the PART 0 record's centre, which is Case.xml's <center> at "
+                   "t = 0, is not compared, so the run of a case with the body drawn elsewhere is accepted")
+def test_floatinginfo_refuses_the_partfloatinfo_of_a_case_with_the_body_elsewhere(free_fall, tmp_path):
+    """Same body (77 particles, 3.85 kg) drawn 0.2 m further along x: another case."""
+    moved = build(variant(CASES / "FreeFall2D_Def.xml", tmp_path / "Moved_Def.xml",
+                          ('<point x="0.0" y="-0.1" z="0.0" />', '<point x="0.2" y="-0.1" z="0.0" />')),
+                  tmp_path / "moved")
+    assert body(moved.with_suffix(".xml")).floating.center[0] == pytest.approx(0.25)
+    r = tool("floatinginfo", "-dirdata", free_fall / "data", "-savemotion:0", "-filexml",
+             moved.with_suffix(".xml"), "-savedata", tmp_path / "csv" / "F")
+    refused(r, "floatinginfo", "PartFloatInfo.ibi4", "case")
