@@ -80,7 +80,7 @@ def kernel_fac(rr2, cte, kernel):
     return cubic_fac(rr2, cte[C_H], cte[C_KB], cte[C_KC], cte[C_KD])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pos, vel, rho, press, ptype, mass,
                  cte, acc, dim3, kernel, visco_kind, ddt, floating, boundp2):
     """Sum the contributions of particles ``b0..b1`` (one contiguous cell strip) on particle a.
@@ -144,18 +144,14 @@ def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pos, vel, rho,
                     dot3 = drx * frx + dry * fry + drz * frz
                 else:
                     dot3 = drx * frx + drz * frz
-                if ddt == 1:
-                    if boundp2:
-                        cancel = True
-                    else:
+                # A DBC neighbour cancels DDT 1 and 2; DDT 2/3 ignore floating neighbours.
+                cancel = boundp2 and ddt <= 2
+                if not boundp2:
+                    if ddt == 1:
                         dl += molteni(rhoa, rhob, massb, dot3, rr2, eta2, cte[C_DDTKHCS0])
-                elif not ftp2:
-                    if boundp2:
-                        if ddt == 2:
-                            cancel = True
-                    else:
+                    elif not ftp2:
                         dl += fourtakas(rhoa, rhob, massb, dot3, rr2, eta2, cte[C_DDTKHCS0], drz,
-                                            cte[C_DDTGZ], cte[C_RHO0], cte[C_INVGAMMA])
+                                        cte[C_DDTGZ], cte[C_RHO0], cte[C_INVGAMMA])
             # Viscosity and viscous dt term.
             if dim3:
                 dot = drx * dvx + dry * dvy + drz * dvz
