@@ -31,7 +31,7 @@ def build(name: str, outdir: Path, dp: float | None = None) -> Path:
 
 def solve(case: Path, outdir: Path, *options: str) -> int:
     """Run the solver on ``case`` (path without extension) into ``outdir``; returns its exit code."""
-    return solver_main([str(case), str(outdir), "-ompthreads:0", "-svres:0", *options])
+    return solver_main([str(case), str(outdir), "-ompthreads:1", "-svres:0", *options])
 
 
 def parts(outdir: Path) -> list:
@@ -65,3 +65,14 @@ def by_idp(part, ids: np.ndarray) -> np.ndarray:
     order = np.argsort(part.idp)
     k = np.searchsorted(part.idp, ids, sorter=order)
     return order[k]
+
+
+def surge_front(x: np.ndarray, z: np.ndarray, dp: float) -> float:
+    """Dam-break surge front: largest x of the fluid within 3 dp of the lowest fluid particle that
+    has at least two fluid neighbours closer than 2 dp (a lone splash droplet is not the front),
+    plus dp/2 (the particle's own half cell, so that the column's initial face reads L)."""
+    low = z < z.min() + 3.0 * dp
+    xl, zl = x[low], z[low]
+    d2 = (xl[:, None] - xl[None, :]) ** 2 + (zl[:, None] - zl[None, :]) ** 2
+    neighbours = np.count_nonzero(d2 < (2.0 * dp) ** 2, axis=1) - 1
+    return float(xl[neighbours >= 2].max() + 0.5 * dp)

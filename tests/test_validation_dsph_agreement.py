@@ -1,0 +1,84 @@
+"""Agreement with the real DualSPHysics 5.4 (validation item 6).
+
+Our solver runs on the real GenCase output of shared/fixtures/gencase/<case>/ (Case.xml +
+Case.bi4, physics all from the XML) and its PARTs are compared with those the real solver wrote
+into shared/fixtures/solver/<case>/data (CPU, 1 thread): same PART times and step counts, same
+particles kept and excluded (by Idp, with the same exclusion motive), and per-particle position
+(max and RMS over Idp), velocity and density deviations.
+
+Tolerances: both codes work in float32 pair arithmetic and store float32 positions; what is left
+after hundreds of steps is rounding, amplified by the flow.  Position: max 1e-3 dp, RMS 1e-4 dp
+at the first PART (measured: dam break 9e-7 m max / 1.3e-7 m RMS at dp 0.02, cylinder entry
+8e-8 m / 2e-8 m at dp 0.01); for later PARTs (slow test) max 0.05 dp, RMS 0.005 dp.
+Dam-break surge front: equal within 0.01 dp.
+"""
+from __future__ import annotations
+
+import shutil
+
+import numpy as np
+import pytest
+
+from conftest import FIXTURES
+from dsph import read_casexml, read_part, read_part_out
+from validation_cases import runcase as rc
+
+CASES = {"dambreak_2d": 0.05, "cylinder_entry_2d": 0.01}
+
+
+def run_fixture(tmp_path, name: str, tmax: float):
+    for ext in ("xml", "bi4"):
+        shutil.copy(FIXTURES / "gencase" / name / f"Case.{ext}", tmp_path / f"Case.{ext}")
+    out = tmp_path / "out"
+    assert rc.solve(tmp_path / "Case", out, f"-tmax:{tmax}") == 0
+    return out
+
+
+def compare_part(ours, real, dp: float, max_dp: float, rms_dp: float, cx) -> dict:
+    # dt comes from float32 maxima: the PART time agrees to float32 rounding of the dt sum.
+    assert ours.time == pytest.approx(real.time, rel=1e-6)
+    assert ours.step == real.step
+    assert np.array_equal(np.sort(ours.idp), np.sort(real.idp))
+    io, ir = rc.by_idp(ours, np.sort(real.idp)), rc.by_idp(real, np.sort(real.idp))
+    d = np.linalg.norm(ours.pos[io] - real.pos[ir], axis=1)
+    dev = {"max": float(d.max()), "rms": float(np.sqrt(np.mean(d ** 2)))}
+    print(f"t={real.time:.4f}: position deviation max {dev['max']:.3e} m, RMS {dev['rms']:.3e} m")
+    assert dev["max"] <= max_dp * dp
+    assert dev["rms"] <= rms_dp * dp
+    vref = max(float(np.abs(real.vel).max()), 1e-3)
+    np.testing.assert_allclose(ours.vel[io], real.vel[ir], rtol=0, atol=100 * max_dp * vref)
+    np.testing.assert_allclose(ours.rhop[io], real.rhop[ir], rtol=max_dp, atol=0)
+    fl = cx.type_of_ids(real.idp[ir]) == 3
+    fo = rc.surge_front(ours.pos[io][fl, 0], ours.pos[io][fl, 2], dp)
+    fr = rc.surge_front(real.pos[ir][fl, 0], real.pos[ir][fl, 2], dp)
+    assert fo == pytest.approx(fr, abs=0.01 * dp)
+    return dev
+
+
+def compare_run(tmp_path, name: str, nparts: int, max_dp: float, rms_dp: float) -> None:
+    real_dir = FIXTURES / "solver" / name / "data"
+    cx = read_casexml(FIXTURES / "gencase" / name / "Case.xml")
+    dp = cx.constants.dp
+    out = run_fixture(tmp_path, name, CASES[name] * nparts)
+    ours = rc.parts(out)
+    assert len(ours) == nparts + 1
+    for i in range(1, nparts + 1):
+        compare_part(ours[i], read_part(real_dir / f"Part_{i:04d}.bi4"), dp, max_dp, rms_dp, cx)
+    # Excluded particles: same ids, same PART, same motive.
+    real_out = {p.cpart: p for p in read_part_out(real_dir / "PartOut_000.obi4").parts if p.cpart <= nparts}
+    our_out = {p.cpart: p for p in rc.excluded(out)}
+    assert sorted(our_out) == sorted(real_out)
+    for cp, r in real_out.items():
+        o = our_out[cp]
+        assert dict(zip(o.idp.tolist(), o.motive.tolist())) == dict(zip(r.idp.tolist(), r.motive.tolist()))
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_first_part_matches_dualsphysics(tmp_path, name):
+    compare_run(tmp_path, name, 1, 1e-3, 1e-4)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_all_parts_match_dualsphysics(tmp_path, name):
+    compare_run(tmp_path, name, 4, 0.05, 0.005)
