@@ -363,6 +363,21 @@ def body_report_numbers(run_out: str, mk: int) -> list[float]:
     return [float(v) for v in NUMBER.findall("\n".join(block))]
 
 
+@pytest.mark.parametrize("dp, n_all, n_body", [
+    pytest.param(0.01, 11422, 137, marks=pytest.mark.xfail(
+        strict=True, reason="gencase draw of the disc (drawcylinder, R = 5.5 dp): 121 nodes (r <= R + 0.6 "
+        "dp) where the real GenCase took 137 (r up to 6.4 dp, r^2 = 41 dp^2); fixed and fluid counts agree")),
+    (0.005, 42976, 421)])
+def test_study_cylinder_rasterised_as_the_real_gencase(tmp_path, dp, n_all, n_body):
+    """shared/cases/CaseCylinderFall2D_Def.xml: particles (body) of the real GenCase runs in
+    perf-reference.md (11 422 (137) at dp 0.01, 42 976 (421) at dp 0.005); the body mass
+    follows the count (n dp^2 500 kg/m: 6.85 and 5.26 kg/m, not 4.75)."""
+    case = build(REPO.parent / "shared" / "cases" / "CaseCylinderFall2D_Def.xml", tmp_path, f"-dp:{dp}")
+    b = body(case.with_suffix(".xml"))
+    assert (read_casexml(case.with_suffix(".xml")).np, b.count) == (n_all, n_body)
+    assert b.floating.massbody == pytest.approx(n_body * dp ** 2 * 500, rel=1e-9)
+
+
 @pytest.mark.xfail(strict=True, reason="solver/runner.py run() logs no per-body data: Run.out has only "
                    "FloatingCount and the particle summary, not each body's massbody, masspart, centre "
                    "and inertia as used (issue 'Floating rigid bodies and floatinginfo', item 6)")
