@@ -23,7 +23,8 @@ def fac_wendland(r):
     return BWEN * (1 - q / 2) ** 3
 
 
-def setup(pos, vel, rho, ptype, *, visco_kind=1, visco=0.1, ddt=0, ddt_value=0.1, vbf=1.0, kernel=2):
+def setup(pos, vel, rho, ptype, *, visco_kind=1, visco=0.1, ddt=0, ddt_value=0.1, vbf=1.0, kernel=2,
+          dim3=False):
     """Particles sorted by the solver's own division, pressures from the EOS, both passes run."""
     pos = np.asarray(pos, float)
     n = len(pos)
@@ -36,14 +37,14 @@ def setup(pos, vel, rho, ptype, *, visco_kind=1, visco=0.1, ddt=0, ddt_value=0.1
     st.ptype[:] = np.asarray(ptype)[order]
     st.mass[:] = MF
     st.idp[:] = order
-    grid = CellGrid(pos.min(0) - 0.1, pos.max(0) + 0.1, 2 * H, dim3=False)
+    grid = CellGrid(pos.min(0) - 0.1, pos.max(0) + 0.1, 2 * H, dim3=dim3)
     grid.divide(npb, n, st.pos, st.outcode, st.cell, st.perm)
     st.reorder(st.perm, n)
-    cte = pack_constants(h=H, kernel=kernel, dim3=False, cs0=CS0, visco=visco, visco_bound_factor=vbf,
+    cte = pack_constants(h=H, kernel=kernel, dim3=dim3, cs0=CS0, visco=visco, visco_bound_factor=vbf,
                          ddt_value=ddt_value, gz=-9.81, b=B, rho0=RHO0, gamma=GAMMA, massfluid=MF,
                          massbound=MF)
     compute_pressure(st.rho, n, np.float32(RHO0), np.float32(B), np.float32(GAMMA), st.press)
-    fluid_pass, bound_pass = make_passes(False, kernel, visco_kind, ddt, False)
+    fluid_pass, bound_pass = make_passes(dim3, kernel, visco_kind, ddt, False)
     fluid_pass(npb, n, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, st.cell, grid.beginb, grid.beginf,
                grid.ncx, grid.ncy, grid.ncz, cte, st.ace, st.ar, st.viscdt)
     bound_pass(npb, st.pos, st.vel, st.rho, st.ptype, st.mass, st.cell, grid.beginf, grid.ncx, grid.ncy,
@@ -176,3 +177,19 @@ def test_cubic_kernel_tensile_term():
     ten = (w / wdp) ** 4 * (0.01 * pa / rho[0] ** 2 - 0.2 * pb / rho[1] ** 2)
     expect = -MF * ((pa + pb) / (rho[0] * rho[1]) + ten) * f * (ra - rb)
     np.testing.assert_allclose(ace[0], expect, rtol=5e-5)
+
+
+def test_3d_pair_pressure_viscosity_continuity():
+    """3-D: Wendland 0.41778/h^3, -2.08891/h^5 (§1.3) and every y term present."""
+    ra, rb = np.array([0.0, 0.0, 0.0]), np.array([0.012, -0.009, 0.015])
+    va, vb = np.array([0.1, 0.2, -0.1]), np.array([-0.1, 0.0, 0.05])
+    rho = [1002.0, 999.5]
+    ace, ar, _ = setup([ra, rb], [va, vb], rho, [3, 3], visco=0.1, dim3=True)
+    rab, vab = ra - rb, va - vb
+    r = np.linalg.norm(rab)
+    grad = -2.08891 / H**5 * (1 - r / H / 2) ** 3 * rab
+    pa, pb = press(rho)
+    dot = vab @ rab
+    pi = -0.1 * CS0 * (H * dot / (r * r + (0.1 * H) ** 2)) / (0.5 * (rho[0] + rho[1])) if dot < 0 else 0.0
+    np.testing.assert_allclose(ace[0], -MF * ((pa + pb) / (rho[0] * rho[1]) + pi) * grad, rtol=5e-5)
+    np.testing.assert_allclose(ar[0], rho[0] * MF / rho[1] * (vab @ grad), rtol=1e-5)
