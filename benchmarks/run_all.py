@@ -9,6 +9,9 @@ case is generated with ``gencase`` and run with ``dualsphysics -nsteps:N``; the 
 pair count on the initial state gives pair interactions/s (neighbours within 2h, both fluid passes
 and the boundary pass, two interactions per symplectic step).
 
+On a shared machine the wall-clock rates fall with the other load; the rate per CPU second
+(process CPU time of the run, all threads) is printed too.
+
 Usage: ``python benchmarks/run_all.py [--cases 2d20k,2d80k,2d300k,3d100k] [--threads 1,2]
 [--steps N] [--workdir DIR]``.  The machine is shared: report the load printed at the start.
 """
@@ -116,12 +119,14 @@ def run_case(name: str, workdir: Path, threads: list[int], steps: int | None) ->
         text = (out / "Run.out").read_text()
         sim = float(re.search(r"Simulation Runtime\.*: ([0-9.]+)", text).group(1))
         comp = float(re.search(r"Compile/cache-load time\.*: ([0-9.]+)", text).group(1))
+        cpu = float(re.search(r"Simulation CPU time \(all threads\): ([0-9.]+)", text).group(1))
         npart = _int(re.search(r"Particles of simulation \(initial\): ([0-9,]+)", text))
         nst = _int(re.search(r"Steps of simulation\.*: ([0-9,]+)", text))
         pairs = count_pairs(*_initial_state(d), dim3)
         rows.append(f"{name:7s} {nt:2d} thr  {npart:8,d} particles  {nst:5d} steps  {sim:8.2f} s "
                     f"(compile {comp:5.2f} s)  {npart * nst / sim / 1e6:6.3f} M particle-steps/s  "
-                    f"{2 * pairs * nst / sim / 1e6:7.1f} M pair interactions/s")
+                    f"{2 * pairs * nst / sim / 1e6:7.1f} M pair interactions/s  "
+                    f"[CPU time {cpu:7.2f} s: {npart * nst / cpu / 1e6:6.3f} M particle-steps per CPU-s]")
         print(rows[-1], flush=True)
     return rows
 
