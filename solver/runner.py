@@ -203,6 +203,8 @@ def run(opts: RunOptions) -> int:
             if nout_part:
                 log(f"  Particles out: {nout_part:,}  (total out: {sum(sim.nout.values()):,})  -  "
                     f"Current np: {st.np:,}")
+            log(f"  Dt: mean {stats['dtmean']:.6g}  min {stats['dtmin']:.6g}  max {stats['dtmax']:.6g}  "
+                f"(DtMin adjustments {sim.dtstep.dtmodif - state['dtmodif']})")
         if writer is not None and writer.motion_ref is not None:
             writer.motion_ref_part(cp, sim.time, sim.nstep, sim.motion_ref_positions())
         if writer is not None and floatings is not None:
