@@ -31,20 +31,23 @@ missing = [p for p in TOOL_PACKAGES.values() if not (REPO / p).exists()]
 @pytest.mark.skipif(bool(missing), reason=f"tools not written yet: {', '.join(missing)}")
 def test_cylinder_entry_run_sh_end_to_end(tmp_path):
     out = tmp_path / "run"
+    # dp 0.02: ~3 k particles; 450 steps of ~68 us reach vt/r ~ 0.5 (contact at step ~300)
     env = dict(os.environ, PYTHON=sys.executable, OUT=str(out), DP="0.02", V="5", TANKL="2.0", DEPTH="0.5",
+               NSTEPS="450",
                PYTHONPATH=os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")]))
     env.update({k: str(BIN / v) for k, v in TOOL_COMMANDS.items()})
     r = subprocess.run(["bash", str(EXAMPLES / "01_cylinder_entry_2d" / "run.sh")], env=env,
                        capture_output=True, text=True, timeout=900)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     assert (out / "CS.png").stat().st_size > 10_000
-    assert len(list((out / "particles").glob("PartFluid_*.vtk"))) >= 20
+    n_parts = len(list((out / "data").glob("Part_[0-9]*.bi4")))
+    assert n_parts >= 5 and len(list((out / "particles").glob("PartFluid_*.vtk"))) == n_parts
     forces = casedata.read_dsph_csv(out / "csv" / "ForceCylinder.csv")
-    assert len(forces) >= 20
+    assert len(forces) == n_parts
     summary = pd.read_csv(out / "cs_summary.csv", comment="#")
     assert math.isfinite(summary["peak_cs_raw"].iloc[0]) and summary["peak_cs_raw"].iloc[0] > 0
     df, p = analysis.cylinder_cs(out)
-    assert len(df) > 500  # one gauge row per step
+    assert len(df) >= 450 and df["vt_r"].max() > 0.2  # one gauge row per step, past the contact
     # first force when the bottom is 2h above the water (+- one dp): DualSPHysics 5.5 ms early at
     # dp 0.01, h 0.0141, 5 m/s
     first = df.loc[df["cs"].abs() > 0, "time"].iloc[0]
