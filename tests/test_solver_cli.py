@@ -89,3 +89,15 @@ def test_restart_from_part(dambreak):
     b = read_part(out2 / "data" / "Part_0002.bi4")
     assert b.step == a.step and first.step < a.step
     np.testing.assert_allclose(b.pos[np.argsort(b.idp)], a.pos[np.argsort(a.idp)], atol=1e-6)
+
+
+def test_results_do_not_depend_on_thread_count(dambreak):
+    """prange over target particles, fixed neighbour order, no atomics: Part files are byte-identical
+    with 1 and 2 threads (they hold no run times, as DualSPHysics' -nortimes default)."""
+    for nt in (1, 2):
+        assert main([str(dambreak / "Case"), str(dambreak / f"out{nt}"), "-nsteps:25", "-tout:0.001",
+                     f"-ompthreads:{nt}"]) == 0
+    parts = sorted((dambreak / "out1" / "data").glob("Part_*.bi4"))
+    assert len(parts) >= 2
+    for f in parts:
+        assert f.read_bytes() == (dambreak / "out2" / "data" / f.name).read_bytes(), f.name
