@@ -309,3 +309,54 @@ def test_coarse_samples_are_not_smoothed():
     x = np.arange(0.0, 3.0, 0.2)  # one value per PART
     xs, ys = smoothing.moving_average(x, np.cos(x), 0.05)
     assert xs.size == 0 and ys.size == 0
+
+
+def wedge_run(tmp: Path, beta: float) -> Path:
+    """A wedge run whose gauge force is von Karman's F = pi rho V^3 t / tan^2(beta)."""
+    p = {"vEntry": 5.0, "gap0": 0.1, "wedgeH": 0.1, "deadrise": beta, "tankL": 4.0, "depth": 1.0}
+    t0 = p["gap0"] / p["vEntry"]
+    t = t0 + np.linspace(-0.01, 0.02, 301)
+    f = np.where(t > t0, math.pi * 1000 * 125 * (t - t0) / math.tan(math.radians(beta)) ** 2, 0.0)
+    run = tmp / f"w{beta:g}"
+    write_case_xml(run, p)
+    write_force_gauge(run / "GaugesForce_Wedge.csv", t, f)
+    return run
+
+
+def run_post(case: str, *args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([PY, str(EXAMPLES / case / "post.py"), *args], capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_study_post_commands(tmp_path):
+    # sensitivity to dp: the three runs differ in dp only (Case.xml constants)
+    dp_runs = []
+    for dp in (0.02, 0.01, 0.005):
+        run = cylinder_run(tmp_path, name=f"dp{dp:g}")
+        xml = (run / "Case.xml").read_text().replace('<dp value="0.01"', f'<dp value="{dp:g}"')
+        (run / "Case.xml").write_text(xml)
+        dp_runs.append(str(run))
+    r = run_post("01_cylinder_entry_2d", "compare", "--vary", "dp", "-o", str(tmp_path / "sens_dp"), *dp_runs)
+    assert r.returncode == 0, r.stderr
+    assert sorted(pd.read_csv(tmp_path / "sens_dp_peak.csv", comment="#")["dp_m"]) == [0.005, 0.01, 0.02]
+    assert is_png(tmp_path / "sens_dp_cs.png") and is_png(tmp_path / "sens_dp_peak.png")
+    # wedge: von Karman force at every deadrise gives C_w = pi
+    wedges = [str(wedge_run(tmp_path, b)) for b in (10, 30, 60)]
+    r = run_post("03_wedge_entry_2d", "deadrise", "-o", str(tmp_path / "dr"), *wedges)
+    assert r.returncode == 0, r.stderr
+    table = pd.read_csv(tmp_path / "dr_cw.csv", comment="#")
+    np.testing.assert_allclose(table["cw_mean"], math.pi, rtol=1e-4)
+    assert list(table["deadrise_deg"]) == [10, 30, 60] and is_png(tmp_path / "dr_deadrise.png")
+    # free fall: HB and NB runs that follow the experiments have zero error
+    falls = [str(fall_run(tmp_path, case)[0]) for case in ("HB", "NB")]
+    r = run_post("02_cylinder_fall_2d", "study", "-o", str(tmp_path / "fall"), *falls)
+    assert r.returncode == 0, r.stderr
+    errors = pd.read_csv(tmp_path / "fall_errors.csv", comment="#")
+    assert list(errors["case"]) == ["HB", "NB"] and (errors["rms_err_D"] < 1e-9).all()
+    # 3-D beside 2-D
+    run3d = cylinder_run(tmp_path, name="r3d", cylLen=0.5)
+    write_case_xml(run3d, dict(CYL, cylLen=0.5), data2d=False)
+    r = run_post("04_cylinder_entry_3d", "compare", "-o", str(tmp_path / "c3"), str(run3d), dp_runs[1])
+    assert r.returncode == 0, r.stderr
+    peaks = pd.read_csv(tmp_path / "c3_peak.csv", comment="#")
+    assert list(peaks["dim"]) == [3, 2] and peaks["peak_cs_raw"].iloc[0] == pytest.approx(2 * 5.15, rel=1e-4)
