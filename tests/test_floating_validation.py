@@ -202,14 +202,19 @@ def test_penetration_against_greenhow_lin(tmp_path, name, weight):
 # ---------------------------------------------------------------------------------------------
 # 2. a box of density 500 in still water floats with half its height submerged
 
-def test_half_density_box_floats_half_submerged_without_drift(tmp_path):
+@pytest.fixture(scope="module")
+def box_run(tmp_path_factory):
+    return simulate(build(CASES / "FloatingBox2D_Def.xml", tmp_path_factory.mktemp("box")))
+
+
+def test_half_density_box_floats_half_submerged_without_drift(box_run):
     """FloatingBox2D (dp 0.02): the rasterised box (17 x 9 particles, H = 9 dp, its mass from
     the same count) must float with draft/H = rho_body/rho0 = 0.5 within 0.03.  The draft is the
     time mean over t >= 0.4 s (one heave period, ~0.8 s, of the undamped oscillation started by
     the initial imbalance) of (top fluid layer away from the box + dp/2) - (lowest body particle
     - dp/2).  No sideways drift: |x_c - x_c0| < 1e-5 m (dp/2000) and the bottom stays level
     (|pitch| < 1e-4 rad) in this mirror-symmetric case."""
-    run = simulate(build(CASES / "FloatingBox2D_Def.xml", tmp_path))
+    run = box_run
     case = read_casexml(run / "Case.xml")
     dp = case.constants.dp
     b = body(run / "Case.xml")
@@ -234,6 +239,27 @@ def test_half_density_box_floats_half_submerged_without_drift(tmp_path):
     x = fi.series("center")[:, 0, 0]
     assert np.abs(x - x[0]).max() < 1e-5
     assert np.abs(pitch).max() < 1e-4
+
+
+def test_floating_run_does_not_depend_on_the_thread_count(box_run, tmp_path):
+    """The box in water on 2 threads: PartFloatInfo records (forces summed over the body, fluid
+    around it) and Part files bit-identical to the 1-thread run over 0.1 s (house rule: fixed
+    summation order)."""
+    for ext in ("xml", "bi4"):
+        (tmp_path / f"Case.{ext}").write_bytes((box_run / f"Case.{ext}").read_bytes())
+    ok(tool("dualsphysics", tmp_path / "Case", tmp_path, "-ompthreads:2", "-tmax:0.1"))
+    if (os.cpu_count() or 1) >= 2 and "NUMBA_NUM_THREADS" not in os.environ:
+        assert "(Threads:2)" in (tmp_path / "Run.out").read_text()
+    one = read_float_info(box_run / "data" / "PartFloatInfo.ibi4").parts
+    two = read_float_info(tmp_path / "data" / "PartFloatInfo.ibi4").parts
+    assert len(two) == 6
+    for a, b in zip(one, two):
+        assert (a.cpart, a.step, a.time) == (b.cpart, b.step, b.time)
+        for name in ("center", "fvel", "fomega", "fluforcelin", "fluforceang"):
+            np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+    p1, p2 = (read_part(r / "data" / "Part_0005.bi4") for r in (box_run, tmp_path))
+    np.testing.assert_array_equal(p1.idp, p2.idp)
+    np.testing.assert_array_equal(p1.pos, p2.pos)
 
 
 # ---------------------------------------------------------------------------------------------
