@@ -6,9 +6,11 @@ default (coarse, short) test and the slow (finer, longer) run.
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+from lxml import etree
 
 from dsph import read_part, read_part_out
 from dsph.casexml import read_casexml
@@ -18,10 +20,22 @@ from solver.cli import main as solver_main
 HERE = Path(__file__).resolve().parent
 
 
-def build(name: str, outdir: Path, dp: float | None = None) -> Path:
-    """Run gencase on ``validation_cases/<name>_Def.xml``; returns the case path ``outdir/Case``."""
-    case = Path(outdir) / "Case"
-    argv = [str(HERE / f"{name}_Def.xml"), str(case), "-save:-vtkcells,-vtkfreept"]
+def build(name: str, outdir: Path, dp: float | None = None,
+          edit: Callable[[etree._ElementTree], None] | None = None) -> Path:
+    """Run gencase on ``validation_cases/<name>_Def.xml``; returns the case path ``outdir/Case``.
+
+    ``edit`` changes the parsed Def in place first (the edited Def is written to ``outdir``).
+    """
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    case = outdir / "Case"
+    src = HERE / f"{name}_Def.xml"
+    if edit is not None:
+        tree = etree.parse(str(src), etree.XMLParser(resolve_entities=False, no_network=True))
+        edit(tree)
+        src = outdir / f"{name}_Def.xml"
+        tree.write(str(src), xml_declaration=True, encoding="UTF-8")
+    argv = [str(src), str(case), "-save:-vtkcells,-vtkfreept"]
     if dp is not None:
         argv.append(f"-dp:{dp}")
     rc = gencase_main(argv)
@@ -69,10 +83,10 @@ def by_idp(part, ids: np.ndarray) -> np.ndarray:
 
 def surge_front(x: np.ndarray, z: np.ndarray, dp: float) -> float:
     """Dam-break surge front: largest x of the fluid within 3 dp of the lowest fluid particle that
-    has at least two fluid neighbours closer than 2 dp (a lone splash droplet is not the front),
-    plus dp/2 (the particle's own half cell, so that the column's initial face reads L)."""
+    has at least two fluid neighbours closer than 2 dp (a lone splash droplet is not the front).
+    GenCase fills the column 0 <= x <= L with its last particles at x = L, so at t = 0 this is L."""
     low = z < z.min() + 3.0 * dp
     xl, zl = x[low], z[low]
     d2 = (xl[:, None] - xl[None, :]) ** 2 + (zl[:, None] - zl[None, :]) ** 2
     neighbours = np.count_nonzero(d2 < (2.0 * dp) ** 2, axis=1) - 1
-    return float(xl[neighbours >= 2].max() + 0.5 * dp)
+    return float(xl[neighbours >= 2].max())

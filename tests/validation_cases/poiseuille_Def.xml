@@ -1,0 +1,67 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!-- Start-up plane Poiseuille flow (Morris, Fox & Zhu 1997): plates at z = 0 and z = L = 1e-3 m,
+     periodic in x (channel 10 dp long), laminar viscosity nu = 1e-6 m^2/s, body force F = 2e-4 m/s^2
+     given as gravity along x.  The lattice is shifted by dp/2 (pointref) so that the DBC plates'
+     first layers sit dp/2 outside the walls and the 20 fluid rows fill 0 < z < L.
+     cs0 = 0.05 m/s fixed (2000 u_max): dt = 0.2 h/cs0 stays below the viscous limit h^2/(8 nu). -->
+<case>
+    <casedef>
+        <constantsdef>
+            <gravity x="2e-4" y="0" z="0" units_comment="m/s^2" />
+            <rhop0 value="1000" units_comment="kg/m^3" />
+            <rhopgradient value="1" />
+            <hswl value="0" auto="true" units_comment="m" />
+            <gamma value="7" />
+            <speedsystem value="0.005" auto="false" units_comment="m/s" />
+            <coefsound value="10" />
+            <speedsound value="0" auto="true" units_comment="m/s" />
+            <coefh value="1.0" comment="h = coefh*sqrt(2)*dp in 2-D" />
+            <cflnumber value="0.2" />
+        </constantsdef>
+        <mkconfig boundcount="240" fluidcount="9" />
+        <geometry>
+            <definition dp="5e-5" units_comment="m">
+                <pointref x="0" y="0" z="2.5e-5" />
+                <pointmin x="-1e-4" y="0" z="-2e-4" />
+                <pointmax x="6e-4" y="0" z="1.2e-3" />
+            </definition>
+            <commands>
+                <mainlist>
+                    <setdrawmode mode="full" />
+                    <setmkfluid mk="0" />
+                    <drawbox>
+                        <boxfill>solid</boxfill>
+                        <point x="0" y="-1e-4" z="2.5e-5" />
+                        <size x="4.5e-4" y="2e-4" z="9.5e-4" />
+                    </drawbox>
+                    <setmkbound mk="0" />
+                    <drawbox>
+                        <boxfill>solid</boxfill>
+                        <point x="0" y="-1e-4" z="-1.25e-4" />
+                        <size x="4.5e-4" y="2e-4" z="1e-4" />
+                    </drawbox>
+                    <drawbox>
+                        <boxfill>solid</boxfill>
+                        <point x="0" y="-1e-4" z="1.025e-3" />
+                        <size x="4.5e-4" y="2e-4" z="1e-4" />
+                    </drawbox>
+                </mainlist>
+            </commands>
+        </geometry>
+    </casedef>
+    <execution>
+        <parameters>
+            <parameter key="StepAlgorithm" value="2" comment="Symplectic" />
+            <parameter key="Kernel" value="2" comment="Wendland" />
+            <parameter key="ViscoTreatment" value="3" comment="laminar" />
+            <parameter key="Visco" value="1e-6" units_comment="m^2/s" />
+            <parameter key="ViscoBoundFactor" value="1" />
+            <parameter key="DensityDT" value="0" />
+            <parameter key="Shifting" value="0" />
+            <parameter key="XPeriodicIncY" value="0" />
+            <parameter key="XPeriodicIncZ" value="0" />
+            <parameter key="TimeMax" value="1.0" units_comment="s" />
+            <parameter key="TimeOut" value="0.0225" units_comment="s" />
+        </parameters>
+    </execution>
+</case>
