@@ -82,19 +82,22 @@ def kernel_fac(rr2, cte, kernel):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pos, vel, rho, press, ptype, mass,
-                 cte, acc, dim3, kernel, visco_kind, ddt, floating, boundp2):
+                 cte, acc, dim3, kernel, visco_kind, ddt, floating, shift, boundp2):
     """Sum the contributions of particles ``b0..b1`` (one contiguous cell strip) on particle a.
 
-    ``acc`` = (ace.x, ace.y, ace.z, rhodot, ddt sum, viscdt max, ddt cancelled) in float32
-    (the last a bool); the updated tuple is returned.  Momentum §2.3 (pressure
-    :math:`(p_a+p_b)/(\\rho_a\\rho_b)` + tensile term), viscosity §2.4/2.5, continuity §2.6
-    (:math:`m_b\\mathbf v_{ab}\\cdot\\nabla W\\,\\rho_a/\\rho_b`), DDT §2.7 with its cancellation
-    rules, viscous dt term §2.9.
+    ``acc`` = (ace.x, ace.y, ace.z, rhodot, ddt sum, viscdt max, ddt cancelled, gradC.x,
+    gradC.y, gradC.z, div r, shifting cancelled) in float32 (flags bool); the updated tuple is
+    returned.  Momentum §2.3 (pressure :math:`(p_a+p_b)/(\\rho_a\\rho_b)` + tensile term),
+    viscosity §2.4/2.5, continuity §2.6 (:math:`m_b\\mathbf v_{ab}\\cdot\\nabla W\\,\\rho_a/\\rho_b`),
+    DDT §2.7 with its cancellation rules, viscous dt term §2.9, shifting sums of §8
+    (:math:`\\nabla C_a=\\sum_b V_b\\nabla_aW_{ab}`,
+    :math:`\\nabla\\cdot\\mathbf r_a=-\\sum_b V_b\\mathbf r_{ab}\\cdot\\nabla_aW_{ab}`), switched off by
+    any boundary or floating neighbour (mode 1) or fixed neighbour (mode 2).
     """
     fourh2 = cte[C_FOURH2]
     eta2 = cte[C_ETA2]
     zero = np.float32(0.0)
-    acx, acy, acz, arp, dl, visc, cancel = acc
+    acx, acy, acz, arp, dl, visc, cancel, sgx, sgy, sgz, sdiv, scancel = acc
     for b in range(b0, b1):
         drx = np.float32(pax - pos[b, 0])
         dry = np.float32(pay - pos[b, 1]) if dim3 else zero
@@ -152,6 +155,18 @@ def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pos, vel, rho,
                     elif not ftp2:
                         dl += fourtakas(rhoa, rhob, massb, dot3, rr2, eta2, cte[C_DDTKHCS0], drz,
                                         cte[C_DDTGZ], cte[C_RHO0], cte[C_INVGAMMA])
+            # Shifting sums (boundary neighbours with massbound and their own density).
+            if shift != 0:
+                scancel = scancel or (shift == 1 and (boundp2 or ftp2)) or \
+                    (shift == 2 and boundp2 and ptype[b] == TYPE_FIXED)
+                vb = massb / rhob
+                sgx += vb * frx
+                sgy += vb * fry
+                sgz += vb * frz
+                if dim3:
+                    sdiv -= vb * (drx * frx + dry * fry + drz * frz)
+                else:
+                    sdiv -= vb * (drx * frx + drz * frz)
             # Viscosity and viscous dt term.
             if dim3:
                 dot = drx * dvx + dry * dvy + drz * dvz
@@ -177,7 +192,7 @@ def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pos, vel, rho,
                 if dim3:
                     acy += vtemp * dvy
                 acz += vtemp * dvz
-    return acx, acy, acz, arp, dl, visc, cancel
+    return acx, acy, acz, arp, dl, visc, cancel, sgx, sgy, sgz, sdiv, scancel
 
 
 @njit(cache=True, error_model="numpy")
@@ -226,27 +241,28 @@ def _bound_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pos, vel, rho, ptyp
 _PASS_CACHE: dict = {}
 
 
-def make_passes(dim3: bool, kernel: int, visco_kind: int, ddt: int, floating: bool):
+def make_passes(dim3: bool, kernel: int, visco_kind: int, ddt: int, floating: bool, shift: int = 0):
     """Compiled ``(fluid_pass, bound_pass)`` for one feature set (built once, cached on disk).
 
     ``fluid_pass(npb, npt, pos, vel, rho, press, ptype, mass, cell, beginb, beginf, ncx, ncy,
-    ncz, cte, ace, ar, viscdt)`` writes ``ace[a]``, ``ar[a]`` and ``viscdt[a]`` for
-    ``a in [npb, npt)``; ``bound_pass(npb, pos, vel, rho, ptype, mass, cell, beginf, ncx, ncy,
-    ncz, cte, ar, viscdt)`` writes ``ar`` and ``viscdt`` of ``[0, npb)``.  ``cell`` holds the
-    (cx, cy, cz) cell of every particle, ``beginb``/``beginf`` the first index of every cell in
-    the boundary / fluid block (length ncells+1, cell index ``cx + ncx*(cy + ncy*cz)``).
+    ncz, cte, ace, ar, viscdt, shiftacc)`` writes ``ace[a]``, ``ar[a]``, ``viscdt[a]`` and, with
+    shifting (mode 1-3), ``shiftacc[a]`` = (gradC, div r) or ``shiftacc[a, 0] = inf`` when
+    shifting is off for a, for ``a in [npb, npt)``; ``bound_pass(npb, pos, vel, rho, ptype, mass,
+    cell, beginf, ncx, ncy, ncz, cte, ar, viscdt)`` writes ``ar`` and ``viscdt`` of ``[0, npb)``.
+    ``cell`` holds the (cx, cy, cz) cell of every particle, ``beginb``/``beginf`` the first index
+    of every cell in the boundary / fluid block (length ncells+1, cell index ``cx + ncx*(cy + ncy*cz)``).
     Summation grouping as DualSPHysics: ``ace = ff + fb``, ``rhodot = (ff + fb) + (Dff + Dfb)``.
     """
-    key = (bool(dim3), int(kernel), int(visco_kind), int(ddt), bool(floating))
+    key = (bool(dim3), int(kernel), int(visco_kind), int(ddt), bool(floating), int(shift))
     if key not in _PASS_CACHE:
         _PASS_CACHE[key] = _build_passes(*key)
     return _PASS_CACHE[key]
 
 
-def _build_passes(dim3, kernel, visco_kind, ddt, floating):
+def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift):
     @njit(cache=True, parallel=True, error_model="numpy")
     def fluid_pass(npb, npt, pos, vel, rho, press, ptype, mass, cell, beginb, beginf, ncx, ncy, ncz,
-                   cte, ace, ar, viscdt):
+                   cte, ace, ar, viscdt, shiftacc):
         zero = np.float32(0.0)
         for a in prange(npb, npt):
             pax = pos[a, 0]
@@ -268,20 +284,20 @@ def _build_passes(dim3, kernel, visco_kind, ddt, floating):
             z1 = min(cz + 1, ncz - 1)
             # A floating particle never gets density diffusion.
             cancel = floating and ptype[a] == TYPE_FLOATING
-            ff = (zero, zero, zero, zero, zero, zero, cancel)
+            ff = (zero, zero, zero, zero, zero, zero, cancel, zero, zero, zero, zero, cancel)
             for z in range(z0, z1 + 1):
                 for y in range(y0, y1 + 1):
                     base = ncx * (y + ncy * z)
                     ff = _fluid_range(beginf[base + x0], beginf[base + x1 + 1], pax, pay, paz, vax, vay,
                                       vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte, ff, dim3,
-                                      kernel, visco_kind, ddt, floating, False)
-            fb = (zero, zero, zero, zero, zero, zero, ff[6])
+                                      kernel, visco_kind, ddt, floating, shift, False)
+            fb = (zero, zero, zero, zero, zero, zero, ff[6], zero, zero, zero, zero, ff[11])
             for z in range(z0, z1 + 1):
                 for y in range(y0, y1 + 1):
                     base = ncx * (y + ncy * z)
                     fb = _fluid_range(beginb[base + x0], beginb[base + x1 + 1], pax, pay, paz, vax, vay,
                                       vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte, fb, dim3,
-                                      kernel, visco_kind, ddt, floating, True)
+                                      kernel, visco_kind, ddt, floating, shift, True)
             ace[a, 0] = ff[0] + fb[0]
             ace[a, 1] = (ff[1] + fb[1]) if dim3 else zero
             ace[a, 2] = ff[2] + fb[2]
@@ -290,6 +306,14 @@ def _build_passes(dim3, kernel, visco_kind, ddt, floating):
                 arp += ff[4] + fb[4]
             ar[a] = arp
             viscdt[a] = max(ff[5], fb[5])
+            if shift != 0:
+                if fb[11]:
+                    shiftacc[a, 0] = np.inf
+                else:
+                    shiftacc[a, 0] = ff[7] + fb[7]
+                    shiftacc[a, 1] = ff[8] + fb[8]
+                    shiftacc[a, 2] = ff[9] + fb[9]
+                    shiftacc[a, 3] = ff[10] + fb[10]
 
     @njit(cache=True, parallel=True, error_model="numpy")
     def bound_pass(npb, pos, vel, rho, ptype, mass, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt):

@@ -35,9 +35,9 @@ _PERIODIC_KEYS = ("XPeriodicIncY", "XPeriodicIncZ", "YPeriodicIncX", "YPeriodicI
 
 def _check_supported(params: dict, case, file: str) -> None:
     """Refuse, with one clear line, the features this solver does not implement yet."""
-    if int(params["Shifting"]) != 0:
-        raise DsphError("shifting is not supported by pydsph yet (use Shifting=0 / -shifting:none)",
-                        file=file, element='parameter key="Shifting"')
+    if int(params["Shifting"]) == 4:
+        raise DsphError("advanced shifting (Shifting=4, fulladv) is not supported by pydsph yet "
+                        "(use nobound, nofixed or full)", file=file, element='parameter key="Shifting"')
     if int(params["ViscoTreatment"]) == 2:
         raise DsphError("Laminar+SPS viscosity is not supported by pydsph yet (use -viscolam or -viscoart)",
                         file=file, element='parameter key="ViscoTreatment"')

@@ -19,6 +19,7 @@ from solver.config import RunConfig
 from solver.eos import compute_pressure
 from solver.interaction import C_RHO0, make_passes, pack_constants
 from solver.neighbours import CellGrid, cell_domain
+from solver.shifting import compute_shift
 from solver.state import ParticleState
 from solver.timestep import TimeStep, max_norm, max_value
 
@@ -85,6 +86,7 @@ class Simulation:
         self.kernel = int(p["Kernel"])
         self.visco_kind = int(p["ViscoTreatment"])
         self.ddt = int(p["DensityDT"])
+        self.shifting = int(p["Shifting"])
         self.symplectic = cfg.symplectic
         n = case.np
         self.npb = case.npb
@@ -134,7 +136,8 @@ class Simulation:
     def compile(self) -> float:
         """Build (or load from the numba cache) the interaction kernels; returns seconds."""
         t0 = _time.perf_counter()
-        self.passes = make_passes(self.dim3, self.kernel, self.visco_kind, self.ddt, self.floating)
+        self.passes = make_passes(self.dim3, self.kernel, self.visco_kind, self.ddt, self.floating,
+                                  self.shifting)
         self.divide()
         try:
             self.interact()
@@ -148,6 +151,8 @@ class Simulation:
     def _warm_integrators(self) -> None:
         """Compile (or load) the update kernels by calling them on an empty particle range."""
         st, cfg, g = self.state, self.cfg, self.cfg.gravity
+        if self.shifting:
+            compute_shift(0, 0, st.shiftacc, st.vel, 0.0, 0.0, 0.0, 2.0, 0.0, st.shift)
         if self.symplectic:
             integ.symplectic_predictor(0, 0, 0.0, self.dom, g, st.pos_pre, st.vel_pre, st.rho_pre, st.ace,
                                        st.ar, st.ptype, st.pos, st.vel, st.rho, st.outcode, self.dim3,
@@ -200,7 +205,7 @@ class Simulation:
         fluid_pass, bound_pass = self.passes
         g = self.grid
         fluid_pass(npb, npt, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, st.cell, g.beginb,
-                   g.beginf, g.ncx, g.ncy, g.ncz, cte, st.ace, st.ar, st.viscdt)
+                   g.beginf, g.ncx, g.ncy, g.ncz, cte, st.ace, st.ar, st.viscdt, st.shiftacc)
         bound_pass(npb, st.pos, st.vel, st.rho, st.ptype, st.mass, st.cell, g.beginf, g.ncx, g.ncy,
                    g.ncz, cte, st.ar, st.viscdt)
         acemax = max_norm(st.ace, npb, npt)
@@ -229,9 +234,10 @@ class Simulation:
             self.divide()
             npt = st.np
             dt_c = self.interact()
+            self.run_shifting(dt)
             integ.symplectic_corrector(self.npb, npt, dt, self.dom, cfg.gravity, st.pos_pre, st.vel_pre,
-                                       st.rho_pre, st.ace, st.ar, st.ptype, st.ace, st.pos, st.vel, st.rho,
-                                       st.outcode, self.dim3, self.floating, False)
+                                       st.rho_pre, st.ace, st.ar, st.ptype, st.shift, st.pos, st.vel, st.rho,
+                                       st.outcode, self.dim3, self.floating, self.shifting != 0)
             self.run_floatings(dt, predictor=False)
             self.dtpre = min(dt_p, dt_c)
         else:
@@ -243,9 +249,10 @@ class Simulation:
             else:
                 vel_base, rho_base, dtmul = st.vel, st.rho, dt
                 self.verlet_count = 0
+            self.run_shifting(dt)
             integ.verlet_fluid(self.npb, npt, dt, dtmul, self.dom, cfg.gravity, st.pos, st.vel, st.rho,
-                               vel_base, rho_base, st.ace, st.ar, st.ptype, st.ace, st.outcode, st.vel_new,
-                               st.rho_new, self.dim3, self.floating, False)
+                               vel_base, rho_base, st.ace, st.ar, st.ptype, st.shift, st.outcode, st.vel_new,
+                               st.rho_new, self.dim3, self.floating, self.shifting != 0)
             integ.update_bound_density(self.npb, dtmul, rho_base, st.ar, np.float32(cfg.rho0), st.vel_new,
                                        st.rho_new)
             # Rotate: state n becomes n-1, the new state becomes current.
@@ -259,6 +266,14 @@ class Simulation:
         self.nstep += 1
         self.dt_stats.append(dt)
         return dt
+
+    def run_shifting(self, dt: float) -> None:
+        """Shifting displacements of this update (§8), from the last interaction's sums."""
+        if self.shifting == 0:
+            return
+        st, p = self.state, self.cfg.params
+        compute_shift(self.npb, st.np, st.shiftacc, st.vel, dt, float(p["ShiftCoef"]) * self.cfg.h,
+                      float(p["ShiftTFS"]), 3.0 if self.dim3 else 2.0, 0.1 * self.cfg.dp, st.shift)
 
     def run_floatings(self, tau: float, predictor: bool) -> None:
         """Rigid-body update of the floating bodies (RunFloating, §4); a body leaving the domain aborts."""

@@ -19,7 +19,8 @@ SYMPLECTIC_ARRAYS = {"pos_pre": (np.float64, (3,)), "vel_pre": (np.float32, (3,)
 #: Work arrays (never reordered: recomputed by every interaction).
 WORK_ARRAYS = {"press": (np.float32, ()), "ace": (np.float32, (3,)), "ar": (np.float32, ()),
                "viscdt": (np.float32, ()), "outcode": (np.uint8, ()), "perm": (np.int64, ()),
-               "vel_new": (np.float32, (3,)), "rho_new": (np.float32, ())}
+               "vel_new": (np.float32, (3,)), "rho_new": (np.float32, ()),
+               "shiftacc": (np.float32, (4,)), "shift": (np.float32, (3,))}
 
 
 class ParticleState:

@@ -24,7 +24,7 @@ def fac_wendland(r):
 
 
 def setup(pos, vel, rho, ptype, *, visco_kind=1, visco=0.1, ddt=0, ddt_value=0.1, vbf=1.0, kernel=2,
-          dim3=False):
+          dim3=False, shift=0, shiftacc=None):
     """Particles sorted by the solver's own division, pressures from the EOS, both passes run."""
     pos = np.asarray(pos, float)
     n = len(pos)
@@ -44,12 +44,14 @@ def setup(pos, vel, rho, ptype, *, visco_kind=1, visco=0.1, ddt=0, ddt_value=0.1
                          ddt_value=ddt_value, gz=-9.81, b=B, rho0=RHO0, gamma=GAMMA, massfluid=MF,
                          massbound=MF)
     compute_pressure(st.rho, n, np.float32(RHO0), np.float32(B), np.float32(GAMMA), st.press)
-    fluid_pass, bound_pass = make_passes(dim3, kernel, visco_kind, ddt, False)
+    fluid_pass, bound_pass = make_passes(dim3, kernel, visco_kind, ddt, False, shift)
     fluid_pass(npb, n, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, st.cell, grid.beginb, grid.beginf,
-               grid.ncx, grid.ncy, grid.ncz, cte, st.ace, st.ar, st.viscdt)
+               grid.ncx, grid.ncy, grid.ncz, cte, st.ace, st.ar, st.viscdt, st.shiftacc)
     bound_pass(npb, st.pos, st.vel, st.rho, st.ptype, st.mass, st.cell, grid.beginf, grid.ncx, grid.ncy,
                grid.ncz, cte, st.ar, st.viscdt)
     back = np.argsort(st.idp)        # results in input order
+    if shiftacc is not None:
+        shiftacc[:] = st.shiftacc[back]
     return st.ace[back].astype(float), st.ar[back].astype(float), st.viscdt[back].astype(float)
 
 
@@ -193,3 +195,33 @@ def test_3d_pair_pressure_viscosity_continuity():
     pi = -0.1 * CS0 * (H * dot / (r * r + (0.1 * H) ** 2)) / (0.5 * (rho[0] + rho[1])) if dot < 0 else 0.0
     np.testing.assert_allclose(ace[0], -MF * ((pa + pb) / (rho[0] * rho[1]) + pi) * grad, rtol=5e-5)
     np.testing.assert_allclose(ar[0], rho[0] * MF / rho[1] * (vab @ grad), rtol=1e-5)
+
+
+@pytest.mark.parametrize("mode", [1, 3])
+def test_shifting_sums_and_displacement(mode):
+    """gradC = sum V_b gradW, div r = -sum V_b r.gradW; a boundary neighbour switches mode 1 off
+    (nobound) but not mode 3 (full); delta r = ShiftCoef h |v| dt gradC clipped to 0.1 dp (§8)."""
+    from solver.shifting import compute_shift
+    pos = [[0.0, 0, 0.02], [0.013, 0, 0.031], [0.0, 0, 0.0]]
+    vel = [[1.0, 0, 0.5], [0, 0, 0], [0, 0, 0]]
+    rho = [1001.0, 999.0, 1000.0]
+    acc = np.zeros((3, 4), np.float32)
+    setup(pos, vel, rho, [3, 3, 0], shift=mode, shiftacc=acc)
+    if mode == 1:
+        assert not np.isfinite(acc[0, 0])
+        return
+    ra = np.array(pos[0])
+    grad = np.zeros(3)
+    div = 0.0
+    for k in (1, 2):
+        rab = ra - np.array(pos[k])
+        gw = fac_wendland(np.linalg.norm(rab)) * rab
+        grad += MF / rho[k] * gw
+        div -= MF / rho[k] * (rab @ gw)
+    np.testing.assert_allclose(acc[0, :3], grad, rtol=1e-5)
+    np.testing.assert_allclose(acc[0, 3], div, rtol=1e-5)
+    out = np.zeros((3, 3), np.float32)
+    dt, dp = 1e-3, 0.02
+    compute_shift(0, 1, acc, np.array(vel, np.float32), dt, -2.0 * H, 0.0, 2.0, 0.1 * dp, out)
+    expect = np.clip(-2.0 * H * np.linalg.norm(vel[0]) * dt * grad, -0.1 * dp, 0.1 * dp)
+    np.testing.assert_allclose(out[0], expect, rtol=1e-5)
