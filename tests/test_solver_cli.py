@@ -42,9 +42,11 @@ def test_short_run_writes_every_output(dambreak, capsys):
     assert not list(out.glob("**/.*.tmp"))          # every file was renamed into place
 
 
-@pytest.mark.parametrize("opt, msg", [("-gpu", "GPU"), ("-mdbc", "mDBC"), ("-shifting:fulladv", "advanced shifting"),
-                                      ("-viscolamsps:1e-6", "SPS"), ("-bogus", "unrecognised"),
-                                      ("-ompthreads:x", "integer")])
+BAD_OPTIONS = [("-gpu", "GPU"), ("-mdbc", "mDBC"), ("-shifting:fulladv", "advanced shifting"),
+               ("-viscolamsps:1e-6", "SPS"), ("-bogus", "unrecognised"), ("-ompthreads:x", "integer")]
+
+
+@pytest.mark.parametrize("opt, msg", BAD_OPTIONS)
 def test_bad_or_unsupported_option_is_one_line(dambreak, capsys, opt, msg):
     assert main([str(dambreak / "Case"), str(dambreak / "out"), opt]) == 1
     err = capsys.readouterr().err.strip().splitlines()
