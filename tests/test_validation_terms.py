@@ -67,8 +67,9 @@ def run_passes(ptype, rho, vel, *, visco=0.1, vbf=1.0, ddt=0, ddt_value=0.1):
     ar = np.zeros(n, dtype=np.float32)
     viscdt = np.zeros(n, dtype=np.float32)
     mass = np.where(pt == FLUID, MF, MB).astype(np.float32)
+    shiftacc = np.zeros((n, 4), dtype=np.float32)     # shifting sums, unused with shifting off
     fluid_pass(npb, n, pos, velf, rhof, press, pt, mass, cell, grid.beginb, grid.beginf, grid.ncx, grid.ncy,
-               grid.ncz, cte, ace, ar, viscdt)
+               grid.ncz, cte, ace, ar, viscdt, shiftacc)
     bound_pass(npb, pos, velf, rhof, pt, mass, cell, grid.beginf, grid.ncx, grid.ncy, grid.ncz, cte, ar,
                viscdt)
     back = np.empty(n, dtype=np.int64)
@@ -180,3 +181,73 @@ def test_density_diffusion_next_to_dbc_boundary(mode):
         diff = [ddt_term(mode, i, j, rho) for j in pairs(i, MIXED) if MIXED[j] == FLUID] \
             if (MIXED[i] == FLUID and mode == 3) else []
         close(ar[i], sum(cont) + sum(diff), [np.array(cont + diff)])
+
+
+# -- one whole Symplectic step (§3.3) on the three particles, through gencase and the CLI ----------
+def reference_forces(pos, vel, rho, ptype, k, cs0: float, alpha: float):
+    """ace (no gravity) and drho/dt of §2.3, §2.4, §2.6, §2.8 (DDT off), float64, pair by pair."""
+    n = len(pos)
+    ace, ar = np.zeros((n, 3)), np.zeros(n)
+    p = k.b * ((rho / k.rhop0) ** k.gamma - 1.0)
+    eta2 = 0.01 * k.h**2
+    for i in range(n):
+        for j in range(n):
+            if j == i or (ptype[i] != FLUID and ptype[j] != FLUID):
+                continue
+            rab, vab = pos[i] - pos[j], vel[i] - vel[j]
+            q = np.linalg.norm(rab) / k.h
+            grad = (-2.7852 / k.h**4) * (1 - q / 2) ** 3 * rab
+            mb = k.massfluid if ptype[j] == FLUID else k.massbound
+            ar[i] += rho[i] * mb / rho[j] * (vab @ grad)
+            if ptype[i] != FLUID:
+                continue
+            ace[i] -= mb * (p[i] + p[j]) / (rho[i] * rho[j]) * grad
+            dot = vab @ rab
+            if dot < 0:
+                pi = -alpha * cs0 * (k.h * dot / (rab @ rab + eta2)) / (0.5 * (rho[i] + rho[j]))
+                ace[i] -= mb * pi * grad
+    return ace, ar
+
+
+def test_one_symplectic_step_three_particles(tmp_path):
+    """Predictor (state n forces, half step; boundary density clamped >= rho0, boundary not moved),
+    corrector (forces at n+1/2; rho^{n+1} = rho^n (2-eps)/(2+eps), eps = -drho/dt dt / rho^{n+1/2};
+    v^{n+1} = v^n + dt (a + g); r^{n+1} = r^n + dt (v^n + v^{n+1})/2), §3.3, computed here and
+    compared with the solver's Part_0001 (double positions).  Tolerances: displacement and velocity
+    change to 1e-4 relative (float32 pair arithmetic), density to 2 float32 ulps of rho0."""
+    from dsph import read_case_bi4, read_part
+    from dsph.files import write_case_bi4
+    from validation_cases import runcase as rc
+
+    case = rc.build("three_particles", tmp_path)
+    bi4 = str(case) + ".bi4"
+    c0 = read_case_bi4(bi4)
+    ptype = rc.read_casexml(str(case) + ".xml").type_of_ids(c0.idp)
+    rho = np.where(ptype == FLUID, np.where(c0.vel[:, 0] > 0, 1003.0, 998.0), 1000.0).astype(np.float32)
+    write_case_bi4(bi4, c0.head, c0.idp, c0.pos, c0.vel, rho)
+    assert rc.solve(case, tmp_path / "out", "-nsteps:1") == 0
+    new = read_part(tmp_path / "out" / "data" / "Part_0001.bi4")
+    k = rc.constants(case)
+    dt, alpha, g = 1e-4, 0.1, np.array(k.gravity)
+    cs0 = np.sqrt(k.gamma * k.b / k.rhop0)
+    fl = ptype == FLUID
+    r0, v0, d0 = c0.pos.copy(), c0.vel.astype(float), rho.astype(float)
+    ace, ar = reference_forces(r0, v0, d0, ptype, k, cs0, alpha)
+    dh = d0 + 0.5 * dt * ar
+    dh[~fl] = np.maximum(dh[~fl], k.rhop0)
+    vh, rh = v0.copy(), r0.copy()
+    vh[fl] += 0.5 * dt * (ace[fl] + g)
+    rh[fl] += 0.5 * dt * v0[fl]
+    ace2, ar2 = reference_forces(rh, vh, dh, ptype, k, cs0, alpha)
+    eps = -ar2 / dh * dt
+    d1 = d0 * (2 - eps) / (2 + eps)
+    d1[~fl] = np.maximum(d1[~fl], k.rhop0)
+    v1, r1 = np.zeros_like(v0), r0.copy()
+    v1[fl] = v0[fl] + dt * (ace2[fl] + g)
+    r1[fl] = r0[fl] + 0.5 * dt * (v0[fl] + v1[fl])
+    i = rc.by_idp(new, c0.idp)
+    assert new.step == 1 and new.time == pytest.approx(dt, rel=1e-12)
+    np.testing.assert_allclose(new.pos[i] - r0, r1 - r0, rtol=1e-4, atol=1e-12)
+    np.testing.assert_allclose(new.vel[i] - v0, v1 - v0, rtol=1e-4, atol=1e-7)
+    np.testing.assert_allclose(new.rhop[i], d1, rtol=0, atol=2 * np.spacing(np.float32(1000.0)))
+    assert np.abs(d1 - d0).max() > 20 * np.spacing(np.float32(1000.0))    # the density did change
