@@ -7,7 +7,6 @@ the variables post.py reads.
 """
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -20,10 +19,7 @@ from conftest import EXAMPLES, FIXTURES, REPO
 sys.path.insert(0, str(EXAMPLES))
 from common import casedata  # noqa: E402
 
-BIN = Path(sys.executable).parent
-# the console scripts import the packages from the checkout (an editable install made before a
-# package existed does not map it)
-ENV = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")]))
+BIN = Path(sys.executable).parent  # the console scripts of the environment running the tests
 needs_gencase = pytest.mark.skipif(not (REPO / "gencase" / "cli.py").exists(),
                                    reason="gencase/cli.py not written yet")
 needs_solver = pytest.mark.skipif(not (REPO / "solver" / "cli.py").exists(),
@@ -50,7 +46,7 @@ def setvars(src: Path, dst: Path, values: list[str]) -> None:
 
 def gencase(def_xml: Path, out: Path, dp: float) -> None:
     r = subprocess.run([str(BIN / "gencase"), str(def_xml.with_suffix("")), str(out / "Case"), f"-dp:{dp}"],
-                       capture_output=True, text=True, timeout=300, env=ENV)
+                       capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr
 
 
@@ -126,7 +122,7 @@ def test_a_few_solver_steps(def_file, dp, tmax, tmp_path):
     dst.write_bytes(src.read_bytes())
     gencase(dst, tmp_path, dp)
     r = subprocess.run([str(BIN / "dualsphysics"), str(tmp_path / "Case"), str(tmp_path), "-nsteps:3"],
-                       capture_output=True, text=True, timeout=600, env=ENV)
+                       capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr
     assert (tmp_path / "data" / "Part_0000.bi4").is_file() and (tmp_path / "Run.out").is_file()
     assert "Finished execution (code=0)." in (tmp_path / "Run.out").read_text()
@@ -141,7 +137,7 @@ def test_force_gauge_at_every_step(tmp_path):
     setvars(src, tmp_path / src.name, [])
     gencase(tmp_path / src.name, tmp_path, 0.02)
     r = subprocess.run([str(BIN / "dualsphysics"), str(tmp_path / "Case"), str(tmp_path), "-nsteps:5"],
-                       capture_output=True, text=True, timeout=600, env=ENV)
+                       capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr
     text = (tmp_path / "GaugesForce_Cylinder.csv").read_text().splitlines()
     # gauges.md: header with the magnitude first, one row per step, "0.000000;0;0;0;0" before contact

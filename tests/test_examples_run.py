@@ -33,8 +33,7 @@ def test_cylinder_entry_run_sh_end_to_end(tmp_path):
     out = tmp_path / "run"
     # dp 0.02: ~3 k particles; 450 steps of ~68 us reach vt/r ~ 0.5 (contact at step ~300)
     env = dict(os.environ, PYTHON=sys.executable, OUT=str(out), DP="0.02", V="5", TANKL="2.0", DEPTH="0.5",
-               NSTEPS="450",
-               PYTHONPATH=os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")]))
+               NSTEPS="450")
     env.update({k: str(BIN / v) for k, v in TOOL_COMMANDS.items()})
     r = subprocess.run(["bash", str(EXAMPLES / "01_cylinder_entry_2d" / "run.sh")], env=env,
                        capture_output=True, text=True, timeout=900)
