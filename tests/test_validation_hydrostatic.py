@@ -59,6 +59,8 @@ def check_tank(case, out, tmax: float) -> None:
     late = [p for p in parts if p.time >= 0.5 * tmax]
     assert len(late) >= 40
     p_fit, p_exp, slope = bottom_pressure(case, late)
+    print(f"bottom pressure {p_fit:.1f} Pa vs rho0 g (zs - z) = {p_exp:.1f} Pa (ratio {p_fit / p_exp:.4f}); "
+          f"slope {slope / (-k.rhop0 * k.gravity[2]):.4f} rho0 g")
     assert p_fit == pytest.approx(p_exp, rel=0.02)
     assert slope == pytest.approx(-k.rhop0 * k.gravity[2], rel=0.02)
 
