@@ -219,7 +219,10 @@ def reference_front(case: Case) -> pd.DataFrame:
 
 def write_table(rows: list[dict]) -> pd.DataFrame:
     """results.csv (every column) and results.md (the columns a reader compares) beside this script."""
-    df = pd.DataFrame(rows).sort_values(["case", "variant", "dp"], ascending=[True, True, False])
+    df = pd.DataFrame(rows)
+    # variants in the order of VARIANTS, each from coarse to fine
+    df["_v"] = [list(VARIANTS).index(v) for v in df["variant"]]
+    df = df.sort_values(["case", "_v", "dp"], ascending=[True, True, False]).drop(columns="_v")
     df = df.reset_index(drop=True)
     for case in CASES.values():
         sel = df["case"] == case.name
@@ -234,7 +237,7 @@ def write_table(rows: list[dict]) -> pd.DataFrame:
             continue
         cols = ["variant", "dp", "np", "steps", "tsim_s", "particle_steps_per_s", "threads", "load_before",
                 "load_after", *[c for c in case.errors if c in d], "order", "disk_MB", "status",
-                *(["force_source"] if "force_source" in d else [])]
+                *(["force_source"] if d.get("force_source", pd.Series()).notna().any() else [])]
         lines += [f"### {case.name}", "", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
         for _, r in d.iterrows():
             lines.append("| " + " | ".join(_fmt(r.get(c)) for c in cols) + " |")
