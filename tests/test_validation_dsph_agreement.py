@@ -3,14 +3,16 @@
 Our solver runs on the real GenCase output of shared/fixtures/gencase/<case>/ (Case.xml +
 Case.bi4, physics all from the XML) and its PARTs are compared with those the real solver wrote
 into shared/fixtures/solver/<case>/data (CPU, 1 thread): same PART times and step counts, same
-particles kept and excluded (by Idp, with the same exclusion motive), and per-particle position
-(max and RMS over Idp), velocity and density deviations.
+particles kept and excluded (by Idp, with the same exclusion motive), per-particle position
+(max and RMS over Idp), velocity and density deviations, and for cylinder_fall_2d the floating
+body's centre and velocity (PartFloatInfo).
 
 Tolerances: both codes work in float32 pair arithmetic and store float32 positions; what is left
 after hundreds of steps is rounding, amplified by the flow.  Position: max 1e-3 dp, RMS 1e-4 dp
 at the first PART (measured: dam break 9e-7 m max / 1.3e-7 m RMS at dp 0.02, cylinder entry
-8e-8 m / 2e-8 m at dp 0.01); for later PARTs (slow test) max 0.05 dp, RMS 0.005 dp.
-Dam-break surge front: equal within 0.01 dp.
+8e-8 m / 2e-8 m at dp 0.01, cylinder fall 1.9e-7 m / 3e-8 m, body centre 2e-9 m); for later
+PARTs (slow test) max 0.05 dp, RMS 0.005 dp.  Velocity within 10 x (position tolerance in dp)
+of max |v|, density within 10 x that in kg/m^3.  Dam-break surge front: equal within 0.01 dp.
 """
 from __future__ import annotations
 
@@ -20,10 +22,10 @@ import numpy as np
 import pytest
 
 from conftest import FIXTURES
-from dsph import read_casexml, read_part, read_part_out
+from dsph import read_casexml, read_float_info, read_part, read_part_out
 from validation_cases import runcase as rc
 
-CASES = {"dambreak_2d": 0.05, "cylinder_entry_2d": 0.01}
+CASES = {"dambreak_2d": 0.05, "cylinder_entry_2d": 0.01, "cylinder_fall_2d": 0.05}
 #: PARTs where rounding differences have grown chaotic: the fluid squeezed under the cylinder on its
 #: symmetry line x = 0.5 breaks symmetry (vx ~ 1e-4 m/s of noise at t = 0.02 s in both codes) and
 #: the jets spread it (measured at t = 0.03 / 0.04 s: RMS 0.04 / 0.13 dp, 99th percentile
@@ -89,6 +91,17 @@ def compare_run(tmp_path, name: str, nparts: int, max_dp: float, rms_dp: float, 
     for i in range(1, nparts + 1):
         compare_part(ours[i], read_part(real_dir / f"Part_{i:04d}.bi4"), dp, max_dp, rms_dp, cx,
                      exact_steps, chaotic=(name, i) in CHAOTIC)
+    # Floating bodies (cylinder_fall_2d): centre and linear velocity of every PART (PartFloatInfo).
+    if (real_dir / "PartFloatInfo.ibi4").exists():
+        real_ft = {p.cpart: p for p in read_float_info(real_dir / "PartFloatInfo.ibi4").parts}
+        our_ft = {p.cpart: p for p in read_float_info(out / "data" / "PartFloatInfo.ibi4").parts}
+        for i in range(1, nparts + 1):
+            o, r = our_ft[i], real_ft[i]
+            vscale = max(float(np.abs(r.fvel).max()), 1e-3)
+            print(f"floating PART {i}: centre deviation {np.abs(o.center - r.center).max():.3e} m, "
+                  f"velocity {np.abs(o.fvel - r.fvel).max() / vscale:.2e} of |V|")
+            assert np.abs(o.center - r.center).max() <= max_dp * dp
+            assert np.abs(o.fvel - r.fvel).max() <= 10 * max_dp * vscale
     # Excluded particles: same ids, same PART, same motive.
     real_out = {p.cpart: p for p in read_part_out(real_dir / "PartOut_000.obi4").parts if p.cpart <= nparts}
     our_out = {p.cpart: p for p in rc.excluded(out)}
