@@ -80,17 +80,18 @@ def test_nan_aborts_with_diagnostic_and_keeps_part0(dambreak, capsys):
 
 
 def test_restart_from_part(dambreak):
-    """-partbegin continues from a saved part with its time and step count."""
+    """-partbegin continues from a saved part with its time, step count and SymplecticDtPre
+    (Symplectic is a one-step method: with double positions the continuation is exact)."""
     out = dambreak / "out"
-    assert main([str(dambreak / "Case"), str(out), "-tmax:0.002", "-tout:0.001", "-ompthreads:1"]) == 0
+    opts = ["-tmax:0.002", "-tout:0.001", "-ompthreads:1", "-symplectic", "-saveposdouble:1"]
+    assert main([str(dambreak / "Case"), str(out), *opts]) == 0
     first = read_part(out / "data" / "Part_0001.bi4")
     out2 = dambreak / "out2"
-    assert main([str(dambreak / "Case"), str(out2), "-tmax:0.002", "-tout:0.001", "-ompthreads:1",
-                 "-partbegin:1", str(out / "data")]) == 0
+    assert main([str(dambreak / "Case"), str(out2), *opts, "-partbegin:1", str(out / "data")]) == 0
     a = read_part(out / "data" / "Part_0002.bi4")
     b = read_part(out2 / "data" / "Part_0002.bi4")
     assert b.step == a.step and first.step < a.step
-    np.testing.assert_allclose(b.pos[np.argsort(b.idp)], a.pos[np.argsort(a.idp)], atol=1e-6)
+    np.testing.assert_allclose(b.pos[np.argsort(b.idp)], a.pos[np.argsort(a.idp)], atol=1e-9)
 
 
 def test_results_do_not_depend_on_thread_count(dambreak):
