@@ -72,6 +72,8 @@ RUNS = [
     Run("still_water", "still water 0.8 x 0.4 m, 10 s, Symplectic", STILL, {}, 0.025),
     Run("still_water_verlet", "still water 0.8 x 0.4 m, 10 s, Verlet (the long Verlet run)", STILL, {}, 0.025,
         ("-verlet",)),
+    Run("still_water_ddt0", "still water as above, no density diffusion", STILL, {}, 0.025, ("-ddt:0",)),
+    Run("still_water_molteni", "still water as above, Molteni DDT 0.1", STILL, {}, 0.025, ("-ddt:1",)),
     Run("entry_v20", "cylinder entry at 20 m/s (c0 400 m/s)", ENTRY, _entry(20), 0.02),
     Run("wedge_v20", "30 deg wedge entry at 20 m/s", WEDGE,
         {"vEntry": "20", "tankL": "2.0", "depth": "0.5", "constantsdef.speedsystem": "20"}, 0.02),
