@@ -134,6 +134,20 @@ def test_free_fall_is_the_discrete_rigid_body_update(free_fall):
         np.testing.assert_array_equal(rec.fluforcelin, 0)
 
 
+@pytest.mark.xfail(strict=True, reason="gencase/case.py build refuses 'the case has no fluid particles'; the "
+                   "real GenCase accepts it with a warning, depth 0, cs0 from a fixed speedsound "
+                   "(gencase-xml.md 2.2 [V])")
+def test_gencase_accepts_a_body_without_any_fluid(tmp_path):
+    """The free-fall box without the water block beside it: a valid case (speed of sound given)."""
+    text = (CASES / "FreeFall2D_Def.xml").read_text()
+    water = re.compile(r'<setmkfluid mk="0" />\s*<drawbox>.*?</drawbox>', re.S)
+    assert len(water.findall(text)) == 1
+    dry = tmp_path / "Dry_Def.xml"
+    dry.write_text(water.sub("", text))
+    case = build(dry, tmp_path)
+    assert read_casexml(case.with_suffix(".xml")).nfluid == 0
+
+
 def test_free_fall_within_1e4_m_of_analytic_and_rigid(free_fall):
     """Centre within 1e-4 m of z0 - g t^2/2 up to 0.3 s (the O(dt) lag is g t dt / 2 = 4e-5 m);
     the body's particles translate rigidly with the centre (float32 positions: 1e-6 m)."""
