@@ -72,6 +72,8 @@ RUNS = [
     Run("still_water", "still water 0.8 x 0.4 m, 10 s, Symplectic", STILL, {}, 0.025),
     Run("still_water_verlet", "still water 0.8 x 0.4 m, 10 s, Verlet (the long Verlet run)", STILL, {}, 0.025,
         ("-verlet",)),
+    Run("still_water_deep", "still water 0.5 x 1.0 m (H/dp = 40), 10 s, Symplectic", STILL,
+        {"tankL": "0.5", "depth": "1.0"}, 0.025),
     Run("still_water_ddt0", "still water as above, no density diffusion", STILL, {}, 0.025, ("-ddt:0",)),
     Run("still_water_molteni", "still water as above, Molteni DDT 0.1", STILL, {}, 0.025, ("-ddt:1",)),
     Run("entry_v20", "cylinder entry at 20 m/s (c0 400 m/s)", ENTRY, _entry(20), 0.02),
@@ -135,6 +137,9 @@ def still_water_checks(folder: Path) -> dict[str, float]:
       two rows; pressure by Tait, :math:`p = B((\rho/\rho_0)^\gamma - 1)` (solver-numerics.md);
       ``bottom_pressure_ratio0`` is the same of Part_0000 (GenCase's hydrostatic initial state, a
       check of the measure itself);
+    * ``wall_load_ratio``: vertical force of the fluid on the tank (ComputeForces, last part) / weight
+      of the fluid particles (N_fluid * massfluid * g) - 1 (within 2 %): the static balance itself,
+      which the extrapolated pressure above mixes with the free-surface layer's offset;
     * ``parts_out`` comes from Run.csv (must be 0).
     """
     from dsph.files import read_part
@@ -164,16 +169,20 @@ def still_water_checks(folder: Path) -> dict[str, float]:
            "speed_ratio_last": float(speeds[-1]) if speeds.size else math.nan,
            "bottom_pressure_ratio0": bottom_ratio(first), "bottom_pressure_ratio": bottom_ratio(last),
            "final_time_s": last.time}
+    force = casedata.read_dsph_csv(folder / "csv" / "ForceTank.csv")
+    weight = (c["np"] - c["nb"]) * c["massfluid"] * g
+    out["wall_load_ratio"] = float(abs(force["ForceFluid.z"].iloc[-1]) / weight - 1.0)
     out["still_water_pass"] = bool(out["speed_ratio"] < STILL_SPEED_TOL
-                                   and abs(out["bottom_pressure_ratio"]) < STILL_PRESSURE_TOL)
+                                   and abs(out["bottom_pressure_ratio"]) < STILL_PRESSURE_TOL
+                                   and abs(out["wall_load_ratio"]) < STILL_PRESSURE_TOL)
     return out
 
 
 def run_one(run: Run, workdir: Path, threads: int, redo: bool, recheck: bool = False) -> dict:
     """Gencase and solver of one stress run, then what it left behind; kept in ``result.json``.
 
-    ``redo`` runs every step again; ``recheck`` only examines the output of a finished run again
-    (its run record, date, load and ending kept).
+    ``redo`` runs every step again; ``recheck`` examines the output of a finished run again (its run
+    record, date, load and ending kept; only steps added since are run).
     """
     folder = workdir / run.name
     result_file = folder / "result.json"
@@ -182,6 +191,9 @@ def run_one(run: Run, workdir: Path, threads: int, redo: bool, recheck: bool = F
         if not recheck:
             return old
         row = old
+        if row["status"] == "ok":
+            res = pipeline.run_steps(_steps(run, folder, threads), folder, run.timeout_s)
+            row["status"] = "ok" if res.ok else f"{res.name} {res.failure}"
     else:
         row = _execute(run, folder, threads, redo)
     row |= examine(run, folder, row["status"] == "ok")
@@ -189,19 +201,27 @@ def run_one(run: Run, workdir: Path, threads: int, redo: bool, recheck: bool = F
     return row
 
 
-def _execute(run: Run, folder: Path, threads: int, redo: bool) -> dict:
-    """Gencase and solver of one run under its time limit; how it ended, from Run.csv."""
-    folder.mkdir(parents=True, exist_ok=True)
-    row: dict = {"name": run.name, "meaning": run.meaning, "dp": run.dp, "options": " ".join(run.options),
-                 "threads": threads, "timeout_s": run.timeout_s,
-                 "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "load_before": pipeline.load()}
+def _steps(run: Run, folder: Path, threads: int) -> list[tuple[str, list[str]]]:
+    """gencase, dualsphysics and, for still water, ComputeForces on the tank (mk 10)."""
     defname = run.def_file.stem
-    setvars.set_vars(run.def_file, folder / f"{defname}.xml", run.values)
     steps = [("gencase", [pipeline.tool("gencase"), str(folder / defname), str(folder / "Case"),
                           f"-dp:{run.dp:g}", "-save:-vtkcells,-vtkfreept"]),
              ("dualsphysics", [pipeline.tool("dualsphysics"), str(folder / "Case"), str(folder), "-svres",
                                f"-ompthreads:{threads}", *run.options])]
-    res = pipeline.run_steps(steps, folder, run.timeout_s, redo)
+    if run.def_file == STILL:
+        steps.append(("computeforces", [pipeline.tool("computeforces"), "-dirdata", str(folder / "data"),
+                                        "-onlymk:10", "-savecsv", str(folder / "csv" / "ForceTank")]))
+    return steps
+
+
+def _execute(run: Run, folder: Path, threads: int, redo: bool) -> dict:
+    """The steps of one run under its time limit; how it ended, from Run.csv."""
+    folder.mkdir(parents=True, exist_ok=True)
+    row: dict = {"name": run.name, "meaning": run.meaning, "dp": run.dp, "options": " ".join(run.options),
+                 "threads": threads, "timeout_s": run.timeout_s,
+                 "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "load_before": pipeline.load()}
+    setvars.set_vars(run.def_file, folder / f"{run.def_file.stem}.xml", run.values)
+    res = pipeline.run_steps(_steps(run, folder, threads), folder, run.timeout_s, redo)
     row["status"] = "ok" if res.ok else f"{res.name} {res.failure}"
     row["load_after"] = pipeline.load()
     if (folder / "Run.csv").exists():
@@ -231,7 +251,7 @@ def _dtmin_hits(run_out: Path) -> float:
 COLUMNS = ["name", "meaning", "dp", "options", "np", "steps", "physical_time_s", "tsim_s", "threads",
            "load_before", "status", "parts_out", "dtmin_hits", "nonfinite_outputs", "fluid_vmax",
            "fluid_rho_min", "fluid_rho_max", "speed_ratio_all", "speed_ratio", "bottom_pressure_ratio0",
-           "bottom_pressure_ratio", "still_water_pass", "disk_MB"]
+           "bottom_pressure_ratio", "wall_load_ratio", "still_water_pass", "disk_MB"]
 
 
 def write_table(rows: list[dict]) -> pd.DataFrame:
