@@ -219,7 +219,8 @@ def _execute(run: Run, folder: Path, threads: int, redo: bool) -> dict:
     folder.mkdir(parents=True, exist_ok=True)
     row: dict = {"name": run.name, "meaning": run.meaning, "dp": run.dp, "options": " ".join(run.options),
                  "threads": threads, "timeout_s": run.timeout_s,
-                 "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "load_before": pipeline.load()}
+                 "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "load_before": pipeline.load(),
+                 "code": pipeline.code_version()}
     setvars.set_vars(run.def_file, folder / f"{run.def_file.stem}.xml", run.values)
     res = pipeline.run_steps(_steps(run, folder, threads), folder, run.timeout_s, redo)
     row["status"] = "ok" if res.ok else f"{res.name} {res.failure}"

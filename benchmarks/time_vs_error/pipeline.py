@@ -7,7 +7,8 @@ Shared by ``benchmarks/time_vs_error/run.py`` and ``benchmarks/stress/run.py``:
   kept in ``<run>/logs/<step>.log``; :func:`run_steps` a pipeline of them, skipping finished steps;
 * :func:`run_info` reads the solver's ``Run.csv`` (steps, runtime, particles, exclusions);
 * :func:`nonfinite_outputs` lists every NaN/inf value in the Part files and CSVs of a run;
-* :func:`disk_usage` is ``du`` of a run folder; :func:`load` the machine's other load.
+* :func:`disk_usage` is ``du`` of a run folder; :func:`load` the machine's other load;
+  :func:`code_version` the commit the tools ran from.
 """
 from __future__ import annotations
 
@@ -161,6 +162,15 @@ def disk_usage(folder: Path) -> int:
         for f in files:
             total += os.lstat(os.path.join(root, f)).st_blocks * 512
     return total
+
+
+def code_version() -> str:
+    """Commit of the checkout the tools run from (``+``: the tools' packages have local changes)."""
+    def git(*args: str) -> str:
+        return subprocess.run(["git", *args], cwd=REPO, capture_output=True, text=True).stdout.strip()
+
+    dirty = git("status", "--porcelain", "--", "solver", "gencase", "dsph", "floatinginfo", "measuretool")
+    return git("rev-parse", "--short", "HEAD") + ("+" if dirty else "")
 
 
 def load() -> float:

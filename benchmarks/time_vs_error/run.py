@@ -164,7 +164,8 @@ def _execute(case: Case, variant: str, dp: float, folder: Path, threads: int, ti
     folder.mkdir(parents=True, exist_ok=True)
     var = VARIANTS[variant]
     row: dict = {"case": case.name, "variant": variant, "dp": dp, "threads": threads,
-                 "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "load_before": pipeline.load()}
+                 "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "load_before": pipeline.load(),
+                 "code": pipeline.code_version()}
     defname = case.def_file.stem
     setvars.set_vars(case.def_file, folder / f"{defname}.xml",
                      case.variables | case.constants | var.constants.get(case.name, {}))
