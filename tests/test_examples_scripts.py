@@ -126,16 +126,20 @@ def test_makefile_runs_are_unique_and_shared():
     assert any("b10_V5_dp0.0035_L8.0x2.0" in s for s in thesis)
 
 
-def test_make_main_is_the_quick_5ms_cylinder_and_incremental(tmp_path):
-    dry = make("-n", "main", "RES=thesis").stdout
+def test_make_main_is_the_quick_5ms_cylinder_and_incremental():
+    dry = make("-n", "-B", "main", "RES=thesis").stdout  # -B: as if nothing were done yet
     assert "RES=quick V=5" in dry and "01_cylinder_entry_2d/out/V5_dp0.01_L2.0x0.5_h1.2_c20" in dry
     stamp = EXAMPLES / "01_cylinder_entry_2d" / "out" / "V5_dp0.01_L2.0x0.5_h1.2_c20" / "done.stamp"
-    if stamp.parent.exists():
-        pytest.skip("a real main run folder exists; not touching it")
-    stamp.parent.mkdir(parents=True)
+    if stamp.exists():  # a real main run is done: it is not run again
+        assert "run.sh" not in make("-n", "main").stdout
+        return
+    created = not stamp.parent.exists()
+    stamp.parent.mkdir(parents=True, exist_ok=True)
     try:
+        assert "run.sh" in make("-n", "main").stdout  # not finished: it runs
         stamp.touch()
         assert "run.sh" not in make("-n", "main").stdout  # a finished run is not rerun
     finally:
         stamp.unlink()
-        stamp.parent.rmdir()
+        if created:
+            stamp.parent.rmdir()
