@@ -6,7 +6,7 @@ output files need; it writes nothing.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +15,7 @@ from lxml import etree
 from dsph.casexml import FloatingData
 from gencase import constants as ctes
 from gencase.draw import Program
+from gencase.evars import apply_evars
 from gencase.expr import Variables
 from gencase.floatings import body_data, read_floatings
 from gencase.lattice import Lattice
@@ -48,6 +49,7 @@ class Case:
     moving_order: list[int]
     motion: etree._Element | None
     log_variables: str = ""
+    evars: dict[str, str] = field(default_factory=dict)
 
     @property
     def mkboundfirst(self) -> int:
@@ -112,11 +114,17 @@ def apply_initials(rd: Reader, initials: etree._Element | None, parts: Particles
         parts.vel[parts.slice(match[0])] = rd.vec(el, 0.0).astype(np.float32)
 
 
-def build_case(source: Path, name: str, dp_override: float | None = None) -> Case:
-    """Run GenCase's steps on ``source`` (spec §1.2); DsphError on bad input."""
+def build_case(source: Path, name: str, dp_override: float | None = None,
+               evars: dict[str, str] | None = None) -> Case:
+    """Run GenCase's steps on ``source`` (spec §1.2); DsphError on bad input.
+
+    ``evars`` ({name: number text}, from ``-evars:``) replace the file's definitions of those
+    variables (:mod:`gencase.evars`).
+    """
     tree = load_xml(source)
     root = tree.getroot()
     variables = Variables()
+    evars_warnings = apply_evars(tree, evars or {}, variables)
     rd = Reader(source, variables)
     if root.tag != "case":
         raise rd.error(root, "the root element must be <case>")
@@ -126,7 +134,6 @@ def build_case(source: Path, name: str, dp_override: float | None = None) -> Cas
     for c in children(casedef):
         if c.tag in _NOT_SUPPORTED:
             raise rd.error(c, "not supported yet")
-    cd = ctes.read_constantsdef(rd, rd.child(casedef, "constantsdef"))
     mkc = rd.child(casedef, "mkconfig")
     rd.check_children(mkc, {"mkorientbound", "mkorientfluid"})
     for c in children(mkc):  # they change the particle order inside blocks (rule not observed)
@@ -143,12 +150,15 @@ def build_case(source: Path, name: str, dp_override: float | None = None) -> Cas
             if el.tag not in ("newvarcte", "newvar", "setvar"):
                 raise rd.error(el, f"element '{el.tag}' is invalid inside <predefinition>")
             prog0.command(el)
+    # after <predefinition>: constants may be #expressions of its variables and of -evars ones
+    cd = ctes.read_constantsdef(rd, rd.child(casedef, "constantsdef"))
     lat = _definition(rd, geometry, dp_override)
     if lat.n[0] * lat.n[1] * lat.n[2] == 0:
         raise rd.error(rd.child(geometry, "definition"), "pointmin..pointmax holds no lattice node")
     logvars = _predefined(variables, cd, lat, name)
 
     prog = Program(rd, lat, boundcount, fluidcount)
+    prog.warnings += evars_warnings
     prog.run(rd.child(geometry, "commands"))
 
     motion_el = rd.child(casedef, "motion", required=False)
@@ -179,4 +189,5 @@ def build_case(source: Path, name: str, dp_override: float | None = None) -> Cas
     moving_order = [b.mktype for b in parts.blocks if b.kind == "moving"]
     return Case(name=name, source=source, tree=tree, rd=rd, lat=lat, cdef=cd, derived=der,
                 boundcount=boundcount, fluidcount=fluidcount, program=prog, parts=parts,
-                floating=floating, moving_order=moving_order, motion=motion_el, log_variables=logvars)
+                floating=floating, moving_order=moving_order, motion=motion_el, log_variables=logvars,
+                evars=dict(evars or {}))

@@ -1,4 +1,7 @@
-"""``gencase Case_Def out/Case [-save:<list>] [-dp:<value>] [-h]``: the GenCase command line (spec §10)."""
+"""``gencase Case_Def out/Case [-save:<list>] [-dp:<value>] [-evars:A=v:B=w] [-h]``.
+
+The GenCase command line (spec §10).
+"""
 from __future__ import annotations
 
 import datetime
@@ -10,6 +13,7 @@ import numpy as np
 from dsph.atomic import write_text
 from dsph.errors import DsphError, cli_entry
 from gencase.case import build_case
+from gencase.evars import OPTION as EVARS, parse_evars
 from gencase.output import (OutputSet, case_out_text, case_xml, resolved_parameters, write_bi4,
                             write_mkcells_vtk, write_particles_vtk, write_shape_vtk)
 
@@ -22,6 +26,9 @@ USAGE = """usage: gencase <Case_Def> <out_dir/CaseName> [options]
 options:
   -h             this help
   -dp:<float>    replace the dp of <definition>
+  -evars:<Name>=<number>[:<Name2>=<number>...]
+                 set user variables: replaces the value of the <newvarcte>/<newvar> defining
+                 each name (Case.xml then shows the value used)
   -save:<list>   comma list of +name/-name (bare name = +name) over all, bi, vtkall, vtkbound,
                  vtkfluid, vtkcells, vtkfreept; default bi,vtkcells,vtkfreept; -save:all = all files.
                  Case.xml and Case.out are always written.
@@ -62,7 +69,7 @@ def _date(source: Path) -> str:
 @cli_entry(PROG)
 def main(argv: list[str]) -> int:
     """Run gencase; DsphError for bad input (one line on stderr, exit 1)."""
-    pos, dp, save = [], None, parse_save("")
+    pos, dp, save, evars = [], None, parse_save(""), {}
     for a in argv:
         if a in ("-h", "-help", "--help"):
             print(USAGE, end="")
@@ -76,6 +83,8 @@ def main(argv: list[str]) -> int:
                 raise DsphError(f"dp must be positive, not '{a[4:]}'", element="-dp")
         elif a.startswith("-save:"):
             save = parse_save(a[6:])
+        elif a.startswith(EVARS):
+            parse_evars(a[len(EVARS):], evars)
         elif a.startswith("-"):
             raise DsphError(f"unknown option '{a}' (see gencase -h)", element="command line")
         else:
@@ -86,7 +95,7 @@ def main(argv: list[str]) -> int:
     out = Path(pos[1])
     if out.name in ("", ".", "..") or out.suffix == ".xml":
         raise DsphError("the output must be <folder>/<CaseName> without extension", pos[1])
-    case = build_case(source, out.name, dp)
+    case = build_case(source, out.name, dp, evars)
     model = case_xml(case, _date(source))
     params = resolved_parameters(model.parameters, str(source))
     folder = out.parent

@@ -339,6 +339,9 @@ def case_out_text(case: Case, params: dict, written: list[str]) -> str:
     lat, der, cd, p = case.lat, case.derived, case.cdef, case.parts
     L = [APP_NAME, "=" * len(APP_NAME), "", f"Case definition: {case.source}", "",
          f"List of available variables: {case.log_variables}", ""]
+    if case.evars:
+        L += ["Variables set on the command line (-evars, they replace the file's definitions): "
+              + "  ".join(f"{k}=[{v}]" for k, v in case.evars.items()), ""]
     if lat.pointref is not None:
         L.append(f"Reference position: ({lat.pointref[0]:g},{lat.pointref[1]:g},{lat.pointref[2]:g})")
     o, n = lat.origin, lat.n

@@ -186,13 +186,22 @@ def test_unwritable_output(tmp_path, capsys):
 @pytest.mark.parametrize("args,expect", [
     (["-dp:abc"], "gencase: -dp: expected a number after -dp:, not 'abc'"),
     (["-save:foo"], "gencase: -save: unknown -save item 'foo'"),
+    # -evars: colon-separated Name=number (spec §1.4, §10.1)
+    (["-evars:V=5,DP=0.01"], "gencase: -evars: expected -evars:Name=number[:Name2=number...]: "
+                             "the value of 'V' must be a number, not '5,DP=0.01'"),
+    (["-evars:"], "gencase: -evars: expected -evars:Name=number[:Name2=number...], not an empty list"),
+    (["-evars:V=1:W"], "gencase: -evars: expected -evars:Name=number[:Name2=number...], not 'W'"),
+    (["-evars:2V=1"], "gencase: -evars: expected -evars:Name=number[:Name2=number...], not '2V=1'"),
+    (["-evars:V=inf"], "gencase: -evars: the value of 'V' must be finite, not 'inf'"),
+    (["-evars:Dp=0.05"], "gencase: -evars: 'Dp' is a predefined variable of GenCase and cannot be set "
+                         "(use -dp: for dp)"),
 ])
 def test_bad_options(tmp_path, capsys, args, expect):
     src = tmp_path / "Ok_Def.xml"
     src.write_text(BASE)
     rc = main([str(src), str(tmp_path / "out" / "Case"), *args])
     err = capsys.readouterr().err.strip()
-    assert rc == 1 and err.startswith(expect), err
+    assert rc == 1 and err.startswith(expect) and len(err.splitlines()) == 1, err
     assert not (tmp_path / "out").exists()
 
 
