@@ -38,6 +38,8 @@ def test_still_water_stays_still_for_10_s(name, tmp_path):
     # the pressure measure itself, on GenCase's exact hydrostatic initial state (gencase-xml.md 2.2)
     assert abs(row["bottom_pressure_ratio0"]) < 1e-3
     assert row["speed_ratio"] < stress.STILL_SPEED_TOL
+    # the static balance: the tank carries the weight of the fluid particles
+    assert abs(row["wall_load_ratio"]) < stress.STILL_PRESSURE_TOL
     assert abs(row["bottom_pressure_ratio"]) < stress.STILL_PRESSURE_TOL
 
 
