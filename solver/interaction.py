@@ -82,7 +82,7 @@ def kernel_fac(rr2, cte, kernel):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pos, vel, rho, press, ptype, mass,
-                 cte, acc, dim3, kernel, visco_kind, ddt, floating, shift, boundp2):
+                 cte, acc, taua, tau, dim3, kernel, visco_kind, ddt, floating, shift, boundp2):
     """Sum the contributions of particles ``b0..b1`` (one contiguous cell strip) on particle a.
 
     ``acc`` = (ace.x, ace.y, ace.z, rhodot, ddt sum, viscdt max, ddt cancelled, gradC.x,
@@ -92,12 +92,15 @@ def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pos, vel, rho,
     DDT §2.7 with its cancellation rules, viscous dt term §2.9, shifting sums of §8
     (:math:`\\nabla C_a=\\sum_b V_b\\nabla_aW_{ab}`,
     :math:`\\nabla\\cdot\\mathbf r_a=-\\sum_b V_b\\mathbf r_{ab}\\cdot\\nabla_aW_{ab}`), switched off by
-    any boundary or floating neighbour (mode 1) or fixed neighbour (mode 2).
+    any boundary or floating neighbour (mode 1) or fixed neighbour (mode 2).  Laminar+SPS (§2.5):
+    ``taua`` = :math:`\\tilde\\tau_a` (6 float32: xx, xy, xz, yy, yz, zz), ``tau`` the array of
+    :math:`\\tilde\\tau` (0 for boundary and floating neighbours); ``acc[12:18]`` are the running
+    velocity-gradient sums (xx, xy+yx, xz+zx, yy, yz+zy, zz).
     """
     fourh2 = cte[C_FOURH2]
     eta2 = cte[C_ETA2]
     zero = np.float32(0.0)
-    acx, acy, acz, arp, dl, visc, cancel, sgx, sgy, sgz, sdiv, scancel = acc
+    acx, acy, acz, arp, dl, visc, cancel, sgx, sgy, sgz, sdiv, scancel, gxx, gxy, gxz, gyy, gyz, gzz = acc
     for b in range(b0, b1):
         drx = np.float32(pax - pos[b, 0])
         dry = np.float32(pay - pos[b, 1]) if dim3 else zero
@@ -187,12 +190,38 @@ def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pos, vel, rho,
                     dot3v = drx * frx + dry * fry + drz * frz
                 else:
                     dot3v = drx * frx + drz * frz
+                if visco_kind == VISCO_LAMINARSPS:
+                    # Velocity gradient (-V_b v_ab (x) gradW) and SPS stress term m_b (tau_a+tau_b).gradW.
+                    volp2 = -massb / rhob
+                    dv = dvx * volp2
+                    gxx += dv * frx
+                    gxy += dv * fry
+                    gxz += dv * frz
+                    dv = dvy * volp2
+                    gxy += dv * frx
+                    gyy += dv * fry
+                    gyz += dv * frz
+                    dv = dvz * volp2
+                    gxz += dv * frx
+                    gyz += dv * fry
+                    gzz += dv * frz
+                    own = not (boundp2 or ftp2)
+                    txx = taua[0] + (tau[b, 0] if own else zero)
+                    txy = taua[1] + (tau[b, 1] if own else zero)
+                    txz = taua[2] + (tau[b, 2] if own else zero)
+                    tyy = taua[3] + (tau[b, 3] if own else zero)
+                    tyz = taua[4] + (tau[b, 4] if own else zero)
+                    tzz = taua[5] + (tau[b, 5] if own else zero)
+                    acx += massb * (txx * frx + txy * fry + txz * frz)
+                    acy += massb * (txy * frx + tyy * fry + tyz * frz)
+                    acz += massb * (txz * frx + tyz * fry + tzz * frz)
                 vtemp = laminar_coef(rr2, eta2, rhoa, rhob, alpha, dot3v, massb)
                 acx += vtemp * dvx
                 if dim3:
                     acy += vtemp * dvy
                 acz += vtemp * dvz
-    return acx, acy, acz, arp, dl, visc, cancel, sgx, sgy, sgz, sdiv, scancel
+    return (acx, acy, acz, arp, dl, visc, cancel, sgx, sgy, sgz, sdiv, scancel,
+            gxx, gxy, gxz, gyy, gyz, gzz)
 
 
 @njit(cache=True, error_model="numpy")
@@ -245,9 +274,10 @@ def make_passes(dim3: bool, kernel: int, visco_kind: int, ddt: int, floating: bo
     """Compiled ``(fluid_pass, bound_pass)`` for one feature set (built once, cached on disk).
 
     ``fluid_pass(npb, npt, pos, vel, rho, press, ptype, mass, cell, beginb, beginf, ncx, ncy,
-    ncz, cte, ace, ar, viscdt, shiftacc)`` writes ``ace[a]``, ``ar[a]``, ``viscdt[a]`` and, with
+    ncz, cte, ace, ar, viscdt, shiftacc, tau, gradvel)`` writes ``ace[a]``, ``ar[a]``, ``viscdt[a]`` and, with
     shifting (mode 1-3), ``shiftacc[a]`` = (gradC, div r) or ``shiftacc[a, 0] = inf`` when
-    shifting is off for a, for ``a in [npb, npt)``; ``bound_pass(npb, pos, vel, rho, ptype, mass,
+    shifting is off for a, and with Laminar+SPS the velocity-gradient sums ``gradvel[a]``, for
+    ``a in [npb, npt)``; ``bound_pass(npb, pos, vel, rho, ptype, mass,
     cell, beginf, ncx, ncy, ncz, cte, ar, viscdt)`` writes ``ar`` and ``viscdt`` of ``[0, npb)``.
     ``cell`` holds the (cx, cy, cz) cell of every particle, ``beginb``/``beginf`` the first index
     of every cell in the boundary / fluid block (length ncells+1, cell index ``cx + ncx*(cy + ncy*cz)``).
@@ -262,7 +292,7 @@ def make_passes(dim3: bool, kernel: int, visco_kind: int, ddt: int, floating: bo
 def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift):
     @njit(cache=True, parallel=True, error_model="numpy")
     def fluid_pass(npb, npt, pos, vel, rho, press, ptype, mass, cell, beginb, beginf, ncx, ncy, ncz,
-                   cte, ace, ar, viscdt, shiftacc):
+                   cte, ace, ar, viscdt, shiftacc, tau, gradvel):
         zero = np.float32(0.0)
         for a in prange(npb, npt):
             pax = pos[a, 0]
@@ -284,20 +314,26 @@ def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift):
             z1 = min(cz + 1, ncz - 1)
             # A floating particle never gets density diffusion.
             cancel = floating and ptype[a] == TYPE_FLOATING
-            ff = (zero, zero, zero, zero, zero, zero, cancel, zero, zero, zero, zero, cancel)
+            ff = (zero, zero, zero, zero, zero, zero, cancel, zero, zero, zero, zero, cancel,
+                  zero, zero, zero, zero, zero, zero)
+            if visco_kind == VISCO_LAMINARSPS:
+                taua = (tau[a, 0], tau[a, 1], tau[a, 2], tau[a, 3], tau[a, 4], tau[a, 5])
+            else:
+                taua = (zero, zero, zero, zero, zero, zero)
             for z in range(z0, z1 + 1):
                 for y in range(y0, y1 + 1):
                     base = ncx * (y + ncy * z)
                     ff = _fluid_range(beginf[base + x0], beginf[base + x1 + 1], pax, pay, paz, vax, vay,
-                                      vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte, ff, dim3,
-                                      kernel, visco_kind, ddt, floating, shift, False)
-            fb = (zero, zero, zero, zero, zero, zero, ff[6], zero, zero, zero, zero, ff[11])
+                                      vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte, ff, taua, tau,
+                                      dim3, kernel, visco_kind, ddt, floating, shift, False)
+            fb = (zero, zero, zero, zero, zero, zero, ff[6], zero, zero, zero, zero, ff[11],
+                  ff[12], ff[13], ff[14], ff[15], ff[16], ff[17])
             for z in range(z0, z1 + 1):
                 for y in range(y0, y1 + 1):
                     base = ncx * (y + ncy * z)
                     fb = _fluid_range(beginb[base + x0], beginb[base + x1 + 1], pax, pay, paz, vax, vay,
-                                      vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte, fb, dim3,
-                                      kernel, visco_kind, ddt, floating, shift, True)
+                                      vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte, fb, taua, tau,
+                                      dim3, kernel, visco_kind, ddt, floating, shift, True)
             ace[a, 0] = ff[0] + fb[0]
             ace[a, 1] = (ff[1] + fb[1]) if dim3 else zero
             ace[a, 2] = ff[2] + fb[2]
@@ -306,6 +342,13 @@ def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift):
                 arp += ff[4] + fb[4]
             ar[a] = arp
             viscdt[a] = max(ff[5], fb[5])
+            if visco_kind == VISCO_LAMINARSPS:
+                gradvel[a, 0] = fb[12]
+                gradvel[a, 1] = fb[13]
+                gradvel[a, 2] = fb[14]
+                gradvel[a, 3] = fb[15]
+                gradvel[a, 4] = fb[16]
+                gradvel[a, 5] = fb[17]
             if shift != 0:
                 if fb[11]:
                     shiftacc[a, 0] = np.inf
@@ -339,3 +382,35 @@ def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift):
             viscdt[a] = visc
 
     return fluid_pass, bound_pass
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def compute_sps_tau(npb, npt, gradvel, rho, ptype, smag, blin, tau):
+    """SPS stress :math:`\\tilde\\tau=\\tau/\\rho` after an interaction [ComputeSpsTau, §2.5].
+
+    .. math:: \\Pi_S=2(S_{xx}^2+S_{yy}^2+S_{zz}^2)+S_{xy}^2+S_{xz}^2+S_{yz}^2,\\quad
+              \\nu'=\\text{SpsSmag}\\sqrt{\\Pi_S},\\quad K=\\nu'(S_{xx}+S_{yy}+S_{zz}),\\quad
+              Bl=\\text{SpsBlin}\\,\\Pi_S,
+
+    :math:`\\tilde\\tau_{ii}=(2\\nu'S_{ii}-K-Bl)/\\rho`, :math:`\\tilde\\tau_{ij}=\\nu'S_{ij}/\\rho`;
+    floating particles keep :math:`\\tilde\\tau=0`.  Used by the next interaction (one-step lag).
+    """
+    for p in prange(npb, npt):
+        if ptype[p] == TYPE_FLOATING:
+            for k in range(6):
+                tau[p, k] = 0.0
+            continue
+        sxx, sxy, sxz, syy, syz, szz = (gradvel[p, 0], gradvel[p, 1], gradvel[p, 2], gradvel[p, 3],
+                                        gradvel[p, 4], gradvel[p, 5])
+        pow1 = sxx * sxx + syy * syy + szz * szz
+        prr = pow1 + pow1 + sxy * sxy + sxz * sxz + syz * syz
+        visc_sps = smag * np.sqrt(prr)
+        sumsps = -(visc_sps * (sxx + syy + szz) + blin * prr)
+        twovisc = visc_sps + visc_sps
+        one_rho = np.float32(1.0) / rho[p]
+        tau[p, 0] = one_rho * (twovisc * sxx + sumsps)
+        tau[p, 1] = one_rho * (visc_sps * sxy)
+        tau[p, 2] = one_rho * (visc_sps * sxz)
+        tau[p, 3] = one_rho * (twovisc * syy + sumsps)
+        tau[p, 4] = one_rho * (visc_sps * syz)
+        tau[p, 5] = one_rho * (twovisc * szz + sumsps)

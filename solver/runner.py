@@ -38,9 +38,6 @@ def _check_supported(params: dict, case, file: str) -> None:
     if int(params["Shifting"]) == 4:
         raise DsphError("advanced shifting (Shifting=4, fulladv) is not supported by pydsph yet "
                         "(use nobound, nofixed or full)", file=file, element='parameter key="Shifting"')
-    if int(params["ViscoTreatment"]) == 2:
-        raise DsphError("Laminar+SPS viscosity is not supported by pydsph yet (use -viscolam or -viscoart)",
-                        file=file, element='parameter key="ViscoTreatment"')
     for k in _PERIODIC_KEYS:
         if k in params:
             raise DsphError("periodic boundaries are not supported by pydsph yet", file=file,

@@ -17,7 +17,7 @@ from dsph.errors import DsphError
 from solver import integrators as integ
 from solver.config import RunConfig
 from solver.eos import compute_pressure
-from solver.interaction import C_RHO0, make_passes, pack_constants
+from solver.interaction import C_RHO0, compute_sps_tau, make_passes, pack_constants
 from solver.neighbours import CellGrid, cell_domain
 from solver.shifting import compute_shift
 from solver.state import ParticleState
@@ -87,10 +87,14 @@ class Simulation:
         self.visco_kind = int(p["ViscoTreatment"])
         self.ddt = int(p["DensityDT"])
         self.shifting = int(p["Shifting"])
+        # SPS constants (§1.2): Delta = dp/sqrt(3) (3-D) or dp/sqrt(2) (2-D).
+        delta_sps = cfg.dp / math.sqrt(3.0 if cfg.dim3 else 2.0)
+        self.sps_smag = np.float32(2.0 / 3.0 * (0.12 * delta_sps) ** 2)
+        self.sps_blin = np.float32(2.0 / 3.0 * 0.0066 * delta_sps ** 2)
         self.symplectic = cfg.symplectic
         n = case.np
         self.npb = case.npb
-        st = ParticleState(n, self.npb, self.symplectic)
+        st = ParticleState(n, self.npb, self.symplectic, sps=self.visco_kind == 2)
         order = np.argsort(particles.idp, kind="stable")
         st.idp[:] = particles.idp[order]
         st.pos[:] = particles.pos[order]
@@ -205,9 +209,12 @@ class Simulation:
         fluid_pass, bound_pass = self.passes
         g = self.grid
         fluid_pass(npb, npt, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, st.cell, g.beginb,
-                   g.beginf, g.ncx, g.ncy, g.ncz, cte, st.ace, st.ar, st.viscdt, st.shiftacc)
+                   g.beginf, g.ncx, g.ncy, g.ncz, cte, st.ace, st.ar, st.viscdt, st.shiftacc, st.tau,
+                   st.gradvel)
         bound_pass(npb, st.pos, st.vel, st.rho, st.ptype, st.mass, st.cell, g.beginf, g.ncx, g.ncy,
                    g.ncz, cte, st.ar, st.viscdt)
+        if self.visco_kind == 2:
+            compute_sps_tau(npb, npt, st.gradvel, st.rho, st.ptype, self.sps_smag, self.sps_blin, st.tau)
         acemax = max_norm(st.ace, npb, npt)
         viscdtmax = max_value(st.viscdt, 0, npt)
         try:

@@ -20,7 +20,9 @@ SYMPLECTIC_ARRAYS = {"pos_pre": (np.float64, (3,)), "vel_pre": (np.float32, (3,)
 WORK_ARRAYS = {"press": (np.float32, ()), "ace": (np.float32, (3,)), "ar": (np.float32, ()),
                "viscdt": (np.float32, ()), "outcode": (np.uint8, ()), "perm": (np.int64, ()),
                "vel_new": (np.float32, (3,)), "rho_new": (np.float32, ()),
-               "shiftacc": (np.float32, (4,)), "shift": (np.float32, (3,))}
+               "shiftacc": (np.float32, (4,)), "shift": (np.float32, (3,)), "gradvel": (np.float32, (6,))}
+#: Laminar+SPS stress tau/rho of the last interaction (xx, xy, xz, yy, yz, zz), kept in cell order.
+SPS_ARRAYS = {"tau": (np.float32, (6,))}
 
 
 class ParticleState:
@@ -31,13 +33,17 @@ class ParticleState:
     n : number of particles at start.
     npb : fixed + moving boundary particles (constant during the run).
     symplectic : allocate the symplectic (True) or Verlet (False) extra state.
+    sps : Laminar+SPS viscosity (its stress array is then sorted with the particles).
     """
 
-    def __init__(self, n: int, npb: int, symplectic: bool):
+    def __init__(self, n: int, npb: int, symplectic: bool, sps: bool = False):
         self.np = n
         self.npb = npb
-        self.sorted_names = list(BASE_ARRAYS) + list(SYMPLECTIC_ARRAYS if symplectic else VERLET_ARRAYS)
-        spec = {**BASE_ARRAYS, **(SYMPLECTIC_ARRAYS if symplectic else VERLET_ARRAYS), **WORK_ARRAYS}
+        extra = {**(SYMPLECTIC_ARRAYS if symplectic else VERLET_ARRAYS), **(SPS_ARRAYS if sps else {})}
+        self.sorted_names = list(BASE_ARRAYS) + list(extra)
+        spec = {**BASE_ARRAYS, **extra, **WORK_ARRAYS}
+        if not sps:
+            spec.update(SPS_ARRAYS)
         for name, (dtype, shape) in spec.items():
             setattr(self, name, np.zeros((n, *shape), dtype=dtype))
 

@@ -43,7 +43,7 @@ def test_short_run_writes_every_output(dambreak, capsys):
 
 
 BAD_OPTIONS = [("-gpu", "GPU"), ("-mdbc", "mDBC"), ("-shifting:fulladv", "advanced shifting"),
-               ("-viscolamsps:1e-6", "SPS"), ("-bogus", "unrecognised"), ("-ompthreads:x", "integer")]
+               ("-vres", "variable resolution"), ("-bogus", "unrecognised"), ("-ompthreads:x", "integer")]
 
 
 @pytest.mark.parametrize("opt, msg", BAD_OPTIONS)

@@ -24,7 +24,7 @@ def fac_wendland(r):
 
 
 def setup(pos, vel, rho, ptype, *, visco_kind=1, visco=0.1, ddt=0, ddt_value=0.1, vbf=1.0, kernel=2,
-          dim3=False, shift=0, shiftacc=None):
+          dim3=False, shift=0, shiftacc=None, tau=None, gradvel=None):
     """Particles sorted by the solver's own division, pressures from the EOS, both passes run."""
     pos = np.asarray(pos, float)
     n = len(pos)
@@ -37,6 +37,8 @@ def setup(pos, vel, rho, ptype, *, visco_kind=1, visco=0.1, ddt=0, ddt_value=0.1
     st.ptype[:] = np.asarray(ptype)[order]
     st.mass[:] = MF
     st.idp[:] = order
+    if tau is not None:
+        st.tau[:] = np.asarray(tau, np.float32)[order]
     grid = CellGrid(pos.min(0) - 0.1, pos.max(0) + 0.1, 2 * H, dim3=dim3)
     grid.divide(npb, n, st.pos, st.outcode, st.cell, st.perm)
     st.reorder(st.perm, n)
@@ -46,12 +48,15 @@ def setup(pos, vel, rho, ptype, *, visco_kind=1, visco=0.1, ddt=0, ddt_value=0.1
     compute_pressure(st.rho, n, np.float32(RHO0), np.float32(B), np.float32(GAMMA), st.press)
     fluid_pass, bound_pass = make_passes(dim3, kernel, visco_kind, ddt, False, shift)
     fluid_pass(npb, n, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, st.cell, grid.beginb, grid.beginf,
-               grid.ncx, grid.ncy, grid.ncz, cte, st.ace, st.ar, st.viscdt, st.shiftacc)
+               grid.ncx, grid.ncy, grid.ncz, cte, st.ace, st.ar, st.viscdt, st.shiftacc,
+               st.tau, st.gradvel)
     bound_pass(npb, st.pos, st.vel, st.rho, st.ptype, st.mass, st.cell, grid.beginf, grid.ncx, grid.ncy,
                grid.ncz, cte, st.ar, st.viscdt)
     back = np.argsort(st.idp)        # results in input order
     if shiftacc is not None:
         shiftacc[:] = st.shiftacc[back]
+    if gradvel is not None:
+        gradvel[:] = st.gradvel[back]
     return st.ace[back].astype(float), st.ar[back].astype(float), st.viscdt[back].astype(float)
 
 
@@ -225,3 +230,38 @@ def test_shifting_sums_and_displacement(mode):
     compute_shift(0, 1, acc, np.array(vel, np.float32), dt, -2.0 * H, 0.0, 2.0, 0.1 * dp, out)
     expect = np.clip(-2.0 * H * np.linalg.norm(vel[0]) * dt * grad, -0.1 * dp, 0.1 * dp)
     np.testing.assert_allclose(out[0], expect, rtol=1e-5)
+
+
+def test_laminar_sps_stress_and_velocity_gradient():
+    """Laminar+SPS: a_a += m_b (tau_a + tau_b).gradW (tau_b = 0 for a boundary neighbour), velocity
+    gradient G = -sum V_b v_ab (x) gradW, then tau from the Smagorinsky/Blin formulas (§2.5)."""
+    from solver.interaction import compute_sps_tau
+    ra, rb = np.array([0.0, 0, 0]), np.array([0.015, 0, 0.01])
+    va, vb = np.array([0.2, 0, 0.1]), np.array([-0.1, 0, 0.3])
+    rho = [1000.0, 1001.0]
+    nu = 1e-6
+    tau = np.array([[1e-3, 2e-4, -3e-4, 0.0, 0.0, -5e-4], [4e-4, -1e-4, 2e-4, 0.0, 0.0, 3e-4]])
+    gv = np.zeros((2, 6), np.float32)
+    ace, _, _ = setup([ra, rb], [va, vb], rho, [3, 3], visco_kind=2, visco=nu, tau=tau, gradvel=gv)
+    lam, _, _ = setup([ra, rb], [va, vb], rho, [3, 3], visco_kind=3, visco=nu)
+    rab = ra - rb
+    grad = fac_wendland(np.linalg.norm(rab)) * rab
+    t = tau[0] + tau[1]
+    tm = np.array([[t[0], t[1], t[2]], [t[1], t[3], t[4]], [t[2], t[4], t[5]]])
+    expect = MF * tm @ grad
+    np.testing.assert_allclose(ace[0, [0, 2]] - lam[0, [0, 2]], expect[[0, 2]], rtol=1e-4)
+    g = -MF / rho[1] * np.outer(va - vb, grad)
+    np.testing.assert_allclose(gv[0], [g[0, 0], g[0, 1] + g[1, 0], g[0, 2] + g[2, 0], g[1, 1],
+                                       g[1, 2] + g[2, 1], g[2, 2]], rtol=1e-5, atol=1e-12)
+    out = np.zeros((2, 6), np.float32)
+    smag, blin = 2 / 3 * (0.12 * 0.01) ** 2, 2 / 3 * 0.0066 * 0.01 ** 2
+    compute_sps_tau(0, 2, gv, np.array(rho, np.float32), np.array([3, 3], np.uint8), np.float32(smag),
+                    np.float32(blin), out)
+    s = gv[0].astype(float)
+    pis = 2 * (s[0] ** 2 + s[3] ** 2 + s[5] ** 2) + s[1] ** 2 + s[2] ** 2 + s[4] ** 2
+    nut = smag * np.sqrt(pis)
+    k = nut * (s[0] + s[3] + s[5])
+    bl = blin * pis
+    np.testing.assert_allclose(out[0], np.array([2 * nut * s[0] - k - bl, nut * s[1], nut * s[2],
+                                                 2 * nut * s[3] - k - bl, nut * s[4],
+                                                 2 * nut * s[5] - k - bl]) / rho[0], rtol=1e-4, atol=1e-12)
