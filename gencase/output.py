@@ -262,26 +262,45 @@ def _mk_of_labels(case: Case, v: np.ndarray) -> np.ndarray:
 
 
 def _mkcells_2d(case: Case) -> tuple[np.ndarray, np.ndarray]:
-    """2-D: one x-z rectangle per vertical run of nodes of one label (corners at node -/+ dp/2)."""
-    lab, lat = case.program.labels, case.lat
-    nx, ny, nz = lab.shape
-    # run starts along z; position nz of every column is a sentinel that closes its last run
-    change = np.ones((nx, ny, nz + 1), bool)
-    change[:, :, 1:nz] = lab[:, :, 1:] != lab[:, :, :-1]
+    """2-D: rectangles as GenCase's ``Case_MkCells.vtk`` (read in the 2-D fixtures).
+
+    Each row of nodes (fixed z) is cut into runs along x of one label; a run and the run right
+    above it with the same x limits and label belong to one rectangle (corners at node -/+ dp/2).
+    Rectangles are ordered by their lowest row, then by x; they lie at y = plane + dp/1000, and
+    the first one turns the other way round (as in every fixture).
+    """
+    lab, lat = case.program.labels[:, 0, :].T, case.lat   # rows (nz, nx)
+    nz, nx = lab.shape
+    # run starts along x; position nx of every row is a sentinel that closes its last run
+    change = np.ones((nz, nx + 1), bool)
+    change[:, 1:nx] = lab[:, 1:] != lab[:, :-1]
     flat = np.flatnonzero(change)
     start, end = flat[:-1], flat[1:]
-    keep = start % (nz + 1) != nz
+    keep = start % (nx + 1) != nx
     start, end = start[keep], end[keep]
-    ix, iz0 = start // ((nz + 1) * ny), start % (nz + 1)
-    iz1 = end % (nz + 1) - 1  # the next start is in the same column (at worst its sentinel)
-    v = lab[ix, 0, iz0]
+    iz, ix0 = start // (nx + 1), start % (nx + 1)
+    ix1 = end % (nx + 1) - 1  # the next start is in the same row (at worst its sentinel)
+    v = lab[iz, ix0]
     sel = v != 0
-    x = lat.origin[0] + ix[sel] * lat.dp
-    z0, z1 = lat.origin[2] + iz0[sel] * lat.dp, lat.origin[2] + iz1[sel] * lat.dp
-    h, y = lat.dp / 2, np.full(len(x), lat.origin[1])
-    quads = np.stack([np.stack([x - h, y, z0 - h], 1), np.stack([x + h, y, z0 - h], 1),
-                      np.stack([x + h, y, z1 + h], 1), np.stack([x - h, y, z1 + h], 1)], axis=1)
-    return quads, _mk_of_labels(case, v[sel])
+    iz, ix0, ix1, v = iz[sel], ix0[sel], ix1[sel], v[sel]
+    # runs of equal (x0, x1, label) in consecutive rows form one rectangle
+    order = np.lexsort((iz, v, ix1, ix0))
+    iz, ix0, ix1, v = iz[order], ix0[order], ix1[order], v[order]
+    same = np.zeros(len(iz), bool)
+    same[1:] = (ix0[1:] == ix0[:-1]) & (ix1[1:] == ix1[:-1]) & (v[1:] == v[:-1]) & (iz[1:] == iz[:-1] + 1)
+    first = np.flatnonzero(~same)
+    last = np.append(first[1:], len(iz)) - 1
+    rect = np.lexsort((ix0[first], iz[first]))
+    first, last = first[rect], last[rect]
+    h = lat.dp / 2
+    x0, x1 = lat.origin[0] + ix0[first] * lat.dp - h, lat.origin[0] + ix1[first] * lat.dp + h
+    z0, z1 = lat.origin[2] + iz[first] * lat.dp - h, lat.origin[2] + iz[last] * lat.dp + h
+    y = np.full(len(x0), lat.origin[1] + lat.dp / 1000)
+    quads = np.stack([np.stack([x0, y, z0], 1), np.stack([x0, y, z1], 1),
+                      np.stack([x1, y, z1], 1), np.stack([x1, y, z0], 1)], axis=1)
+    if len(quads):
+        quads[0] = quads[0][[0, 3, 2, 1]]
+    return quads, _mk_of_labels(case, v[first])
 
 
 def _mkcells_3d(case: Case) -> tuple[np.ndarray, np.ndarray]:

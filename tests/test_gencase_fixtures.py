@@ -3,12 +3,15 @@
 Checked against /shared/fixtures/gencase/<case>/ (Case.bi4, Case.xml written by GenCase v5.4.354.01):
 particle blocks (kind, mk, count, begin), positions as sets (1e-9 m), initial densities (rtol 1e-6),
 Case.xml constants and floating data (rtol 1e-9 on the printed values), uservars and motion, and
-Case.bi4 byte-identical once the AppName value is set to GenCase's.
+Case.bi4 byte-identical once the AppName value is set to GenCase's; VTK files: Case_All points and
+arrays, shapeout vertices, 2-D Case_MkCells polygons exactly, 3-D Case_MkCells area per mk.
 """
 from __future__ import annotations
 
 import numpy as np
 import pytest
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
 
 from conftest import FIXTURES
 from dsph import bi4
@@ -86,30 +89,33 @@ def test_case_bi4_byte_identical(case, generated, tmp_path):
     assert (tmp_path / "Case.bi4").read_bytes() == ref_path.read_bytes()
 
 
+def read_vtk(path):
+    """A legacy VTK POLYDATA file: (points, {point array}, {cell array}, [vertex ids of each cell])."""
+    r = vtk.vtkPolyDataReader()
+    r.SetFileName(str(path))
+    r.ReadAllScalarsOn()
+    r.ReadAllFieldsOn()
+    r.Update()
+    p = r.GetOutput()
+
+    def arrays(data):
+        return {data.GetArrayName(i): data.GetArray(i) for i in range(data.GetNumberOfArrays())}
+
+    cells = [[p.GetCell(i).GetPointId(k) for k in range(p.GetCell(i).GetNumberOfPoints())]
+             for i in range(p.GetNumberOfCells())]
+    return (vtk_to_numpy(p.GetPoints().GetData()), arrays(p.GetPointData()), arrays(p.GetCellData()),
+            cells)
+
+
 def test_vtk_all_matches_fixture(generated):
-    vtk = pytest.importorskip("vtk")
-    from vtk.util.numpy_support import vtk_to_numpy
-
-    def load(path):
-        r = vtk.vtkPolyDataReader()
-        r.SetFileName(str(path))
-        r.ReadAllScalarsOn()
-        r.ReadAllFieldsOn()
-        r.Update()
-        p = r.GetOutput()
-        pd = p.GetPointData()
-        n = range(pd.GetNumberOfArrays())
-        arrays = {pd.GetArrayName(i): vtk_to_numpy(pd.GetArray(i)) for i in n}
-        types = {pd.GetArrayName(i): pd.GetArray(i).GetDataTypeAsString() for i in n}
-        return vtk_to_numpy(p.GetPoints().GetData()), arrays, types
-
     for case in ("cylinder_fall_2d", "floatingbox_3d"):
-        pr, ar, tr = load(FIXTURES / "gencase" / case / "Case_All.vtk")
-        pg, ag, tg = load(generated[case] / "Case_All.vtk")
-        assert tg == tr
+        pr, ar, _, _ = read_vtk(FIXTURES / "gencase" / case / "Case_All.vtk")
+        pg, ag, _, _ = read_vtk(generated[case] / "Case_All.vtk")
+        assert {k: a.GetDataTypeAsString() for k, a in ag.items()} == \
+            {k: a.GetDataTypeAsString() for k, a in ar.items()}
         np.testing.assert_array_equal(pg, pr)
         for name in ar:
-            np.testing.assert_allclose(ag[name], ar[name], rtol=1e-6)
+            np.testing.assert_allclose(vtk_to_numpy(ag[name]), vtk_to_numpy(ar[name]), rtol=1e-6)
 
 
 def test_deterministic(generated, tmp_path):
@@ -125,22 +131,9 @@ def test_deterministic(generated, tmp_path):
 @pytest.mark.parametrize("case", [c for c in CASES if c != "dambreak_2d"])
 def test_shapeout_file_matches_fixture(case, generated):
     """``<shapeout file="">``: same polygons (cells per mk and object) and vertex set as GenCase."""
-    vtk = pytest.importorskip("vtk")
-    from vtk.util.numpy_support import vtk_to_numpy
-
-    def load(path):
-        r = vtk.vtkPolyDataReader()
-        r.SetFileName(str(path))
-        r.ReadAllScalarsOn()
-        r.ReadAllFieldsOn()
-        r.Update()
-        p = r.GetOutput()
-        cd = p.GetCellData()
-        pts = vtk_to_numpy(p.GetPoints().GetData())
-        return pts, vtk_to_numpy(cd.GetArray("Mk")), vtk_to_numpy(cd.GetArray("ObjId"))
-
-    pr, mr, orf = load(FIXTURES / "gencase" / case / "Case__Actual.vtk")
-    pg, mg, og = load(generated[case] / "Case__Actual.vtk")
+    pr, _, cr, _ = read_vtk(FIXTURES / "gencase" / case / "Case__Actual.vtk")
+    pg, _, cg, _ = read_vtk(generated[case] / "Case__Actual.vtk")
+    (mr, orf), (mg, og) = ([vtk_to_numpy(c[k]) for k in ("Mk", "ObjId")] for c in (cr, cg))
     assert np.unique(mg, return_counts=True)[1].tolist() == np.unique(mr, return_counts=True)[1].tolist()
     assert np.unique(og, return_counts=True)[1].tolist() == np.unique(orf, return_counts=True)[1].tolist()
     assert pg.shape == pr.shape
@@ -149,32 +142,36 @@ def test_shapeout_file_matches_fixture(case, generated):
     assert dist.min(axis=1).max() < 1e-6 and dist.min(axis=0).max() < 1e-6
 
 
-@pytest.mark.parametrize("case", ["cylinder_entry_2d", "dambreak_2d", "floatingbox_3d"])
-def test_mkcells_cover_what_gencase_covers(case, generated):
-    """Case_MkCells.vtk: the same area per (Mk, Type) as GenCase's (2-D: cell rectangles; 3-D: the
-    surfaces of each mk region); GenCase merges them into fewer polygons."""
-    vtk = pytest.importorskip("vtk")
-    from vtk.util.numpy_support import vtk_to_numpy
+def mkcells(path):
+    """Case_MkCells.vtk as a list of (Mk, Type, float32 vertices of the polygon)."""
+    pts, _, cd, cells = read_vtk(path)
+    mk, ty = vtk_to_numpy(cd["Mk"]), vtk_to_numpy(cd["Type"])
+    return [(int(m), int(t), pts[c]) for m, t, c in zip(mk, ty, cells)]
 
+
+@pytest.mark.parametrize("case", ["cylinder_entry_2d", "wedge_entry_2d", "cylinder_fall_2d", "dambreak_2d"])
+def test_mkcells_2d_same_polygons_as_gencase(case, generated):
+    """2-D Case_MkCells.vtk: GenCase's rectangles (x-runs of one mk merged over the rows where they
+    repeat), in its order, with its vertices (float32, vertex order included) and Mk/Type."""
+    ref = mkcells(FIXTURES / "gencase" / case / "Case_MkCells.vtk")
+    got = mkcells(generated[case] / "Case_MkCells.vtk")
+    assert [(m, t) for m, t, _ in got] == [(m, t) for m, t, _ in ref]
+    for (_, _, g), (_, _, r) in zip(got, ref):
+        np.testing.assert_array_equal(g, r)
+
+
+def test_mkcells_3d_cover_what_gencase_covers(generated):
+    """3-D Case_MkCells.vtk: the same area per (Mk, Type) as GenCase's (the surfaces of each mk
+    region); GenCase merges them into fewer polygons."""
     def areas(path):
-        r = vtk.vtkPolyDataReader()
-        r.SetFileName(str(path))
-        r.ReadAllScalarsOn()
-        r.Update()
-        p = r.GetOutput()
-        pts = vtk_to_numpy(p.GetPoints().GetData()).astype(float)
-        mk = vtk_to_numpy(p.GetCellData().GetArray("Mk"))
-        ty = vtk_to_numpy(p.GetCellData().GetArray("Type"))
         out: dict = {}
-        for i in range(p.GetNumberOfCells()):
-            c = p.GetCell(i)
-            ext = np.ptp(pts[[c.GetPointId(k) for k in range(c.GetNumberOfPoints())]], axis=0)
-            key = (int(mk[i]), int(ty[i]))
-            out[key] = out.get(key, 0.0) + float(np.prod(ext[ext > 1e-9]))
+        for mk, ty, p in mkcells(path):
+            ext = np.ptp(p.astype(float), axis=0)
+            out[(mk, ty)] = out.get((mk, ty), 0.0) + float(np.prod(ext[ext > 1e-9]))
         return out
 
-    ref = areas(FIXTURES / "gencase" / case / "Case_MkCells.vtk")
-    got = areas(generated[case] / "Case_MkCells.vtk")
+    ref = areas(FIXTURES / "gencase" / "floatingbox_3d" / "Case_MkCells.vtk")
+    got = areas(generated["floatingbox_3d"] / "Case_MkCells.vtk")
     assert sorted(got) == sorted(ref)
     for key in ref:
         assert got[key] == pytest.approx(ref[key], rel=1e-6), key
