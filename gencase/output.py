@@ -13,9 +13,13 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-import vtk
 from lxml import etree
-from vtk.util.numpy_support import numpy_to_vtk
+# the few VTK modules needed (``import vtk`` loads all of them: seconds on every run)
+from vtkmodules.util.numpy_support import numpy_to_vtk
+from vtkmodules.vtkCommonCore import (VTK_FLOAT, VTK_ID_TYPE, VTK_INT, VTK_UNSIGNED_CHAR, VTK_UNSIGNED_INT,
+                                      VTK_UNSIGNED_SHORT, vtkDataArray, vtkPoints)
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
 
 from dsph import parameters as prm
 from dsph.casexml import CaseXml, Constants, ParameterItem, ParticleBlock
@@ -197,8 +201,8 @@ def write_bi4(case: Case, path: Path) -> None:
 
 # ---------------------------------------------------------------------------------------------- VTK
 
-def _write_polydata(poly: vtk.vtkPolyData, path: Path) -> None:
-    w = vtk.vtkPolyDataWriter()
+def _write_polydata(poly: vtkPolyData, path: Path) -> None:
+    w = vtkPolyDataWriter()
     w.SetFileName(str(path))
     w.SetInputData(poly)
     w.SetFileTypeToBinary()
@@ -206,7 +210,7 @@ def _write_polydata(poly: vtk.vtkPolyData, path: Path) -> None:
         raise DsphError("cannot write the VTK file", path)
 
 
-def _array(values: np.ndarray, name: str, vtk_type: int) -> vtk.vtkDataArray:
+def _array(values: np.ndarray, name: str, vtk_type: int) -> vtkDataArray:
     a = numpy_to_vtk(np.ascontiguousarray(values), deep=True, array_type=vtk_type)
     a.SetName(name)
     return a
@@ -216,41 +220,41 @@ def write_particles_vtk(case: Case, path: Path, select: np.ndarray) -> None:
     """Legacy binary POLYDATA: points + Idp (scalars), Vel, Rhop, Type, Mk (as GenCase's _All.vtk)."""
     p = case.parts
     ids = np.nonzero(select)[0]
-    poly = vtk.vtkPolyData()
-    pts = vtk.vtkPoints()
-    pts.SetData(_array(p.pos[ids].astype(np.float32), "Points", vtk.VTK_FLOAT))
+    poly = vtkPolyData()
+    pts = vtkPoints()
+    pts.SetData(_array(p.pos[ids].astype(np.float32), "Points", VTK_FLOAT))
     poly.SetPoints(pts)
-    verts = vtk.vtkCellArray()
-    conn = numpy_to_vtk(np.arange(len(ids), dtype=np.int64), deep=True, array_type=vtk.VTK_ID_TYPE)
-    offs = numpy_to_vtk(np.arange(len(ids) + 1, dtype=np.int64), deep=True, array_type=vtk.VTK_ID_TYPE)
+    verts = vtkCellArray()
+    conn = numpy_to_vtk(np.arange(len(ids), dtype=np.int64), deep=True, array_type=VTK_ID_TYPE)
+    offs = numpy_to_vtk(np.arange(len(ids) + 1, dtype=np.int64), deep=True, array_type=VTK_ID_TYPE)
     verts.SetData(offs, conn)
     poly.SetVerts(verts)
     pd = poly.GetPointData()
-    pd.SetScalars(_array(ids.astype(np.uint32), "Idp", vtk.VTK_UNSIGNED_INT))
-    pd.AddArray(_array(p.vel[ids], "Vel", vtk.VTK_FLOAT))
-    pd.AddArray(_array(p.rhop[ids], "Rhop", vtk.VTK_FLOAT))
-    pd.AddArray(_array(p.type_code()[ids], "Type", vtk.VTK_UNSIGNED_CHAR))
-    pd.AddArray(_array(p.mk()[ids].astype(np.uint8), "Mk", vtk.VTK_UNSIGNED_CHAR))
+    pd.SetScalars(_array(ids.astype(np.uint32), "Idp", VTK_UNSIGNED_INT))
+    pd.AddArray(_array(p.vel[ids], "Vel", VTK_FLOAT))
+    pd.AddArray(_array(p.rhop[ids], "Rhop", VTK_FLOAT))
+    pd.AddArray(_array(p.type_code()[ids], "Type", VTK_UNSIGNED_CHAR))
+    pd.AddArray(_array(p.mk()[ids].astype(np.uint8), "Mk", VTK_UNSIGNED_CHAR))
     _write_polydata(poly, path)
 
 
 def _polygons_polydata(polys: list[np.ndarray], cell_arrays: dict[str, tuple[np.ndarray, int]],
-                       shared: bool = False) -> vtk.vtkPolyData:
+                       shared: bool = False) -> vtkPolyData:
     """Polygons with cell data; ``shared`` merges equal vertices (as GenCase's shape files)."""
-    poly = vtk.vtkPolyData()
+    poly = vtkPolyData()
     pts = np.concatenate(polys) if polys else np.empty((0, 3))
     conn = np.arange(len(pts), dtype=np.int64)
     if shared and len(pts):
         pts, conn = np.unique(pts.astype(np.float32), axis=0, return_inverse=True)
         conn = conn.ravel().astype(np.int64)
-    vp = vtk.vtkPoints()
-    vp.SetData(_array(pts.astype(np.float32), "Points", vtk.VTK_FLOAT))
+    vp = vtkPoints()
+    vp.SetData(_array(pts.astype(np.float32), "Points", VTK_FLOAT))
     poly.SetPoints(vp)
     sizes = np.array([len(q) for q in polys], dtype=np.int64)
     offs = np.concatenate([[0], np.cumsum(sizes)])
-    cells = vtk.vtkCellArray()
-    cells.SetData(numpy_to_vtk(offs, deep=True, array_type=vtk.VTK_ID_TYPE),
-                  numpy_to_vtk(conn, deep=True, array_type=vtk.VTK_ID_TYPE))
+    cells = vtkCellArray()
+    cells.SetData(numpy_to_vtk(offs, deep=True, array_type=VTK_ID_TYPE),
+                  numpy_to_vtk(conn, deep=True, array_type=VTK_ID_TYPE))
     poly.SetPolys(cells)
     for name, (vals, t) in cell_arrays.items():
         poly.GetCellData().AddArray(_array(vals, name, t))
@@ -334,8 +338,8 @@ def write_mkcells_vtk(case: Case, path: Path) -> None:
     quads, mk = (_mkcells_2d if case.lat.twod else _mkcells_3d)(case)
     kinds = {b.mk: KINDS.index(b.kind) for b in case.parts.blocks}
     types = np.array([kinds[int(m)] for m in mk], np.uint8)
-    _write_polydata(_polygons_polydata(list(quads), {"Mk": (mk.astype(np.uint16), vtk.VTK_UNSIGNED_SHORT),
-                                                     "Type": (types, vtk.VTK_UNSIGNED_CHAR)}), path)
+    _write_polydata(_polygons_polydata(list(quads), {"Mk": (mk.astype(np.uint16), VTK_UNSIGNED_SHORT),
+                                                     "Type": (types, VTK_UNSIGNED_CHAR)}), path)
 
 
 def write_shape_vtk(case: Case, records, path: Path, snap: bool) -> None:
@@ -346,8 +350,8 @@ def write_shape_vtk(case: Case, records, path: Path, snap: bool) -> None:
             polys.append(case.lat.coords(case.lat.snap(q)) if snap else q)
             mks.append(r.mk)
             objs.append(r.objid)
-    _write_polydata(_polygons_polydata(polys, {"Mk": (np.array(mks, np.int32), vtk.VTK_INT),
-                                               "ObjId": (np.array(objs, np.int32), vtk.VTK_INT)},
+    _write_polydata(_polygons_polydata(polys, {"Mk": (np.array(mks, np.int32), VTK_INT),
+                                               "ObjId": (np.array(objs, np.int32), VTK_INT)},
                                        shared=True), path)
 
 

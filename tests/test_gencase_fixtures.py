@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import vtk
-from vtk.util.numpy_support import vtk_to_numpy
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkIOLegacy import vtkPolyDataReader
 
 from conftest import FIXTURES
 from dsph import bi4
@@ -91,7 +91,7 @@ def test_case_bi4_byte_identical(case, generated, tmp_path):
 
 def read_vtk(path):
     """A legacy VTK POLYDATA file: (points, {point array}, {cell array}, [vertex ids of each cell])."""
-    r = vtk.vtkPolyDataReader()
+    r = vtkPolyDataReader()
     r.SetFileName(str(path))
     r.ReadAllScalarsOn()
     r.ReadAllFieldsOn()
