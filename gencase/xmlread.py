@@ -128,11 +128,10 @@ class Reader:
         return found[0]
 
     def text_value(self, el: etree._Element, name: str, default: str | None = None) -> str:
-        v = el.get(name)
+        """An attribute's text; required when no default."""
+        v = el.get(name, default)
         if v is None:
-            if default is None:
-                raise self.error(el, f"attribute '{name}' is missing")
-            return default
+            raise self.error(el, f"attribute '{name}' is missing")
         return v
 
     def expr(self, el: etree._Element, name: str, text: str) -> float:
@@ -150,12 +149,9 @@ class Reader:
 
     def num(self, el: etree._Element, name: str, default: float | None = None) -> float:
         """A numeric attribute (``#`` expressions allowed); required when no default."""
-        v = el.get(name)
-        if v is None:
-            if default is None:
-                raise self.error(el, f"attribute '{name}' is missing")
+        if el.get(name) is None and default is not None:
             return float(default)
-        return self.expr(el, name, v)
+        return self.expr(el, name, self.text_value(el, name))
 
     def integer(self, el: etree._Element, name: str, default: int | None = None) -> int:
         x = self.num(el, name, default)
@@ -164,11 +160,9 @@ class Reader:
         return int(x)
 
     def boolean(self, el: etree._Element, name: str, default: bool | None = None) -> bool:
-        v = el.get(name)
-        if v is None:
-            if default is None:
-                raise self.error(el, f"attribute '{name}' is missing")
+        if el.get(name) is None and default is not None:
             return default
+        v = self.text_value(el, name)
         if v.strip() in ("true", "1"):
             return True
         if v.strip() in ("false", "0"):
