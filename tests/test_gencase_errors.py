@@ -5,28 +5,9 @@ from __future__ import annotations
 import pytest
 
 from gencase.cli import main
+from test_gencase_units import DEF
 
-BASE = """<?xml version="1.0" encoding="UTF-8" ?>
-<case>
-    <casedef>
-        <constantsdef>
-            <gravity x="0" y="0" z="-9.81" />
-            <rhop0 value="1000" />
-            <hswl value="0" auto="true" />
-            <gamma value="7" />
-            <coefsound value="20" />
-            <coefh value="1.0" />
-            <cflnumber value="0.2" />
-        </constantsdef>
-        <mkconfig boundcount="240" fluidcount="9" />
-        <geometry>
-            <definition dp="0.1">
-                <pointmin x="-0.5" y="0" z="-0.5" />
-                <pointmax x="2.5" y="0" z="2.5" />
-            </definition>
-            <commands>
-                <mainlist>
-                    <setdrawmode mode="full" />
+BODY = """                    <setdrawmode mode="full" />
                     <setmkfluid mk="0" />
                     <drawbox>
                         <boxfill>solid</boxfill>
@@ -43,23 +24,14 @@ BASE = """<?xml version="1.0" encoding="UTF-8" ?>
                     <drawcylinder radius="0.2">
                         <point x="1.5" y="-1" z="1.5" />
                         <point x="1.5" y="1" z="1.5" />
-                    </drawcylinder>
-                </mainlist>
-            </commands>
-        </geometry>
-        <floatings>
+                    </drawcylinder>"""
+FLOATINGS = """        <floatings>
             <floating mkbound="1" rhopbody="500" />
         </floatings>
-    </casedef>
-    <execution>
-        <parameters>
-            <parameter key="Visco" value="0.01" />
-            <parameter key="TimeMax" value="1" />
-            <parameter key="TimeOut" value="0.1" />
-        </parameters>
-    </execution>
-</case>
 """
+# water, tank and a floating cylinder in the minimal case of test_gencase_units.py
+BASE = DEF.format(lb=1, lf=1, dp=0.1, xmin=-0.5, xmax=2.5, body=BODY).replace("    </casedef>",
+                                                                              FLOATINGS + "    </casedef>")
 
 
 def _variant(old: str, new: str) -> tuple[str, int]:

@@ -37,17 +37,22 @@ DEF = """<?xml version="1.0" encoding="UTF-8" ?>
                 <pointmin x="{xmin}" y="0" z="{xmin}" />
                 <pointmax x="{xmax}" y="0" z="{xmax}" />
             </definition>
-            <commands><mainlist>
+            <commands>
+                <mainlist>
 {body}
-            </mainlist></commands>
+                </mainlist>
+            </commands>
         </geometry>
     </casedef>
-    <execution><parameters>
-        <parameter key="Visco" value="0.01" /><parameter key="TimeMax" value="1" />
-        <parameter key="TimeOut" value="0.1" />
-    </parameters></execution>
+    <execution>
+        <parameters>
+            <parameter key="Visco" value="0.01" />
+            <parameter key="TimeMax" value="1" />
+            <parameter key="TimeOut" value="0.1" />
+        </parameters>
+    </execution>
 </case>
-"""
+"""  # a minimal 2-D case (x-z, y=0); also the base of test_gencase_errors.py
 
 
 def make_case(tmp_path, body, dp=0.1, xmin=-0.5, xmax=2.5, lb=1, lf=1):
@@ -320,7 +325,7 @@ def test_lists_state_and_text_variables(tmp_path):
     row = '<list name="row"><drawpoint x="0" y="0" z="0.5" /><move x="0.5" y="0" z="0" /></list>'
     src = tmp_path / "L_Def.xml"
     text = DEF.format(body=body, dp=0.1, xmin=-0.5, xmax=2.5, lb=1, lf=1)
-    src.write_text(text.replace("<commands><mainlist>", f"<commands>{row}<mainlist>"))
+    src.write_text(text.replace("<commands>", f"<commands>{row}", 1))
     c = build_case(src, "L")
     np.testing.assert_allclose(block(c, "fixed", 0), [[0, 0, 0.5], [0.5, 0, 0.5], [1.0, 0, 0.5]], atol=1e-12)
     np.testing.assert_allclose(block(c, "fluid", 0), [[0, 0, 0], [0, 0, 1]], atol=1e-12)
