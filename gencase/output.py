@@ -7,6 +7,7 @@ nothing behind.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import fnmatch
 import os
 import tempfile
@@ -22,7 +23,7 @@ from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
 
 from dsph import parameters as prm
-from dsph.casexml import CaseXml, Constants, ParameterItem, ParticleBlock
+from dsph.casexml import CaseXml, Constants, ParameterItem
 from dsph.errors import DsphError
 from dsph.files import CaseHeader, write_case_bi4
 from gencase.case import Case
@@ -163,9 +164,8 @@ def case_xml(case: Case, date: str) -> CaseXml:
     blocks = []
     for b in parts.blocks:
         ref = case.moving_order.index(b.mktype) if b.kind == "moving" else None
-        blocks.append(ParticleBlock(kind=b.kind, mktype=b.mktype, mk=b.mk, begin=b.begin, count=b.count,
-                                    refmotion=ref,
-                                    floating=case.floating.get(b.mktype) if b.kind == "floating" else None))
+        blocks.append(dataclasses.replace(b, refmotion=ref, floating=case.floating.get(b.mktype)
+                                          if b.kind == "floating" else None))
     comments = [c.text for c in root.itersiblings(preceding=True) if isinstance(c, etree._Comment)][::-1]
     # the _summary box is informative; GenCase prints it with %g
     box = (tuple(float(f"{v:g}") for v in parts.pos.min(axis=0)),

@@ -10,21 +10,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dsph.casexml import ParticleBlock
+from dsph.constants import BLOCK_KINDS
 from gencase.constants import ConstantsDef
 from gencase.lattice import Lattice
 
-KINDS = ("fixed", "moving", "floating", "fluid")
-
-
-@dataclass
-class Block:
-    """One mk block: kind, the user's mk (mkbound/mkfluid), global mk, ids begin..begin+count-1."""
-
-    kind: str
-    mktype: int
-    mk: int
-    begin: int
-    count: int
+KINDS = BLOCK_KINDS  # the block order: fixed, moving, floating, fluid
+# one mk block: kind, the user's mk (mkbound/mkfluid), global mk, ids begin..begin+count-1
+Block = ParticleBlock
 
 
 @dataclass
