@@ -220,9 +220,7 @@ class Program:
     def _setmk(self, el, kind):
         mk = self.rd.integer(el, "mk")
         count = self.boundcount if kind == "bound" else self.fluidcount
-        if not 0 <= mk < count:
-            raise self.rd.error(el, f"invalid mk value for the rank set: mk{kind} must be in "
-                                    f"0..{count - 1}, not {mk}")
+        self.rd.check_mk(el, mk, count, f"mk{kind}")
         self.st.kind, self.st.mk = kind, mk
 
     def c_setmkbound(self, el):

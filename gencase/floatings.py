@@ -63,9 +63,7 @@ def read_floatings(rd: Reader, el: etree._Element | None, boundcount: int) -> di
             raise rd.error(f, "exactly one of massbody, relativeweight or rhopbody must be given"
                               + (f" (found {', '.join(given)})" if given else ""))
         for mk in parse_mk_range(rd, f, rd.text_value(f, "mkbound")):
-            if not 0 <= mk < boundcount:
-                raise rd.error(f, f"invalid mk value for the rank set: mkbound must be in "
-                                  f"0..{boundcount - 1}, not {mk}")
+            rd.check_mk(f, mk, boundcount, "mkbound")
             if mk in out:
                 raise rd.error(f, f"mkbound {mk} already has a floating definition "
                                   f"(line {out[mk].el.sourceline})")

@@ -29,9 +29,7 @@ def moving_refs(rd: Reader, motion: etree._Element | None, boundcount: int) -> d
             raise rd.error(el, f"element '{el.tag}' is invalid inside <{el.getparent().tag}>")
         if el.tag == "objreal":
             ref = rd.integer(el, "ref")
-            if not 0 <= ref < boundcount:
-                raise rd.error(el, f"invalid mk value for the rank set: ref (mkbound) must be in "
-                                   f"0..{boundcount - 1}, not {ref}")
+            rd.check_mk(el, ref, boundcount, "ref (mkbound)")
             if ref in out:
                 raise rd.error(el, f"mkbound {ref} already has a motion object (line {out[ref].sourceline})")
             out[ref] = el

@@ -127,6 +127,13 @@ class Reader:
             return None
         return found[0]
 
+    def check_mk(self, el: etree._Element, mk: int, count: int, what: str) -> int:
+        """``mk`` itself; GenCase's "Invalid mk value for the rank set" unless 0 <= mk < count (spec §3)."""
+        if not 0 <= mk < count:
+            raise self.error(el, f"invalid mk value for the rank set: {what} must be in 0..{count - 1}, "
+                                 f"not {mk}")
+        return mk
+
     def text_value(self, el: etree._Element, name: str, default: str | None = None) -> str:
         """An attribute's text; required when no default."""
         v = el.get(name, default)
