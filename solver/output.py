@@ -3,7 +3,7 @@
 Written through :mod:`dsph.files` (every file atomically): ``Part_NNNN.bi4`` (float ``Pos``
 unless SavePosDouble), ``PartInfo.ibi4`` (one item per part), ``Part_Head.ibi4``,
 ``PartOut_000.obi4`` (created at start, one item per part with exclusions),
-``PartMotionRef.ibi4`` when moving bodies exist and ``PartFloatInfo.ibi4`` with floatings.
+``PartMotionRef.ibi4`` when moving or floating bodies exist and ``PartFloatInfo.ibi4`` with floatings.
 """
 from __future__ import annotations
 
@@ -93,16 +93,17 @@ class DataWriter:
         head = floatings.float_info_head(float(self.cfg.p("TimeOut")), self.case.mkboundfirst, APP_NAME)
         files.append_float_info(self.dir / "PartFloatInfo.ibi4", head, floatings.float_info_part(cpart))
 
-    def start_motion_ref(self, mkbound: list[int], ref_ids: np.ndarray, ref_pos: np.ndarray) -> None:
-        """Create PartMotionRef.ibi4: three reference particles per moving block."""
+    def start_motion_ref(self, mkbound: list[int], nmoving: int, nid: np.ndarray, ref_ids: np.ndarray,
+                         ref_pos: np.ndarray, dis: np.ndarray) -> None:
+        """Start PartMotionRef.ibi4 (written with the first part): three reference particles per
+        moving body, then per floating body (``Simulation.motion_ref_setup``)."""
         n = len(mkbound)
-        dis = np.linalg.norm(ref_pos.reshape(n, 3, 3) - ref_pos.reshape(n, 3, 3)[:, :1], axis=2).ravel()
         self.motion_ref = files.MotionRefHead(
             app_name=APP_NAME, time_out=float(self.cfg.p("TimeOut")),
-            mk_bound_first=self.case.mkboundfirst, mk_moving_count=n, mk_float_count=0, mk_count=n,
-            mkbound=np.asarray(mkbound, dtype=np.uint16), nid=np.full(n, 3, dtype=np.uint32),
+            mk_bound_first=self.case.mkboundfirst, mk_moving_count=nmoving, mk_float_count=n - nmoving,
+            mk_count=n, mkbound=np.asarray(mkbound, dtype=np.uint16), nid=np.asarray(nid, dtype=np.uint32),
             id=np.asarray(ref_ids, dtype=np.uint32), ps=np.asarray(ref_pos, dtype=np.float64),
-            dis=dis)
+            dis=np.asarray(dis, dtype=np.float64))
 
     def motion_ref_part(self, cpart: int, time: float, step: int, posref: np.ndarray) -> None:
         """Append the reference positions of one part."""

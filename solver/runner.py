@@ -64,6 +64,26 @@ def _summary_lines(case) -> list[str]:
     return out
 
 
+def _floating_lines(floatings, dim3: bool, dp: float) -> list[str]:
+    """Each floating body as the solver uses it (Case.xml's rigid-body data: GenCase computes the
+    mass from the rasterised particles, not from the drawn shape), under the particle summary."""
+    if floatings is None:
+        return []
+    per = "" if dim3 else "/m"
+    vol = "dp^3" if dim3 else "dp^2"
+    out = [f"Floating bodies (as used; {'3D' if dim3 else '2D: per metre of span'}):"]
+    for b in floatings.bodies:
+        rho = b.mass / (b.count * dp ** (3 if dim3 else 2))
+        last = b.begin + b.count - 1
+        out += [f"  Body mk={b.mk} (mkbound={b.mkbound}): {b.count:,} particles  id:({b.begin}-{last})",
+                f"    Massbody....: {b.mass:g} kg{per}  (= {b.count} x {vol} x {rho:g} kg/m^3)",
+                f"    Masspart....: {b.massp:g} kg{per}  (in the SPH sums; massbody/particles = "
+                f"{b.mass / b.count:g})",
+                f"    Center......: {_fmt3(b.center)} m",
+                "    Inertia.....: (" + ",".join(_fmt3(r) for r in b.inertia) + f") kg m^2{per}"]
+    return out + [""]
+
+
 def _fmt3(v) -> str:
     return "(" + ",".join(f"{float(x):g}" for x in v) + ")"
 
@@ -123,7 +143,7 @@ def run(opts: RunOptions) -> int:
         f"**{'3D' if cfg.dim3 else '2D'}-Simulation parameters:", f'CaseName="{case_path.name}"',
         f'RunName="{opts.runname or case_path.name}"')
     klines = KernelConstants.compute(cfg.h, 3 if cfg.dim3 else 2).runout_lines(sim.kernel)
-    for line in prm.format_runout(params, case.nfloat):
+    for line in prm.format_runout(params, len(case.blocks_of("floating"))):
         log(line)
         if line.startswith("Kernel="):
             log(*klines)
@@ -132,7 +152,7 @@ def run(opts: RunOptions) -> int:
         'PeriodicActive="None"', *cfg.derived_lines(), 'CellMode="Full"',
         f"MapCells=({sim.grid.ncx},{sim.grid.ncy},{sim.grid.ncz})  ({sim.grid.ncells:,} cells)",
         f'RunMode="pydsph numba - OpenMP-like prange (Threads:{numba.get_num_threads()})"', "",
-        *_summary_lines(case), "")
+        *_summary_lines(case), "", *_floating_lines(floatings, cfg.dim3, cfg.dp))
 
     compile_s = sim.compile()
     log(f"Compile (numba JIT or cache load) and first division: {compile_s:.3f} s")
@@ -211,7 +231,7 @@ def run(opts: RunOptions) -> int:
         gauges.save(dirout)
         log.flush()
 
-    if writer is not None and motion is not None:
+    if writer is not None and (motion is not None or floatings is not None):
         writer.start_motion_ref(*sim.motion_ref_setup())
     save_part(cpart)
     tnext = tout * (math.floor(sim.time / tout + 1e-9) + 1)
@@ -272,7 +292,7 @@ def run(opts: RunOptions) -> int:
         "- data/Part_????.bi4.........: Binary file with particle data in different instants.",
         "- data/Part_Head.ibi4........: Binary file with basic information of simulation data.")
     if writer is not None and writer.motion_ref is not None:
-        log("- data/PartMotionRef.ibi4....: Binary file with reference points of moving bodies.")
+        log("- data/PartMotionRef.ibi4....: Binary file with reference points of moving and floating bodies.")
     if writer is not None and floatings is not None:
         log("- data/PartFloatInfo.ibi4....: Binary file with floating body data for each PART.")
     for name in gauges.save(dirout):

@@ -315,32 +315,47 @@ class Simulation:
             st.pos[sel] = newpos
             st.vel[sel] = vel
 
-    def motion_ref_setup(self) -> tuple[list[int], np.ndarray, np.ndarray]:
-        """Three reference particles per moving block for PartMotionRef.ibi4.
+    def motion_ref_setup(self) -> tuple[list[int], int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Reference particles of every moving and floating block for PartMotionRef.ibi4 (§2.7).
 
-        pydsph picks the block's first id, the particle farthest from it and the particle
-        farthest from both (DualSPHysics' own choice rule is not in the spec).
+        Moving blocks first, then floating ones (block order), three slots each, chosen by
+        :func:`solver.motion.reference_particles` (JComputeMotionRef) on the positions at the start
+        of the run; a body with fewer than three distinct choices repeats its last one.
+
+        Returns
+        -------
+        (mkbound per body, number of moving bodies, particles per body (Nid), ids (3 n),
+        positions (3 n, 3), distances from the first x 1.1 (3 n))
         """
+        from solver.motion import reference_particles
+
         st = self.state
-        mks, ids, ps = [], [], []
-        for b in self.case.blocks_of("moving"):
-            sel = np.nonzero((st.idp[:self.npb] >= b.begin) & (st.idp[:self.npb] < b.begin + b.count))[0]
-            pos = st.pos[sel]
-            i0 = int(np.argmin(st.idp[sel]))
-            d0 = np.linalg.norm(pos - pos[i0], axis=1)
-            i1 = int(np.argmax(d0))
-            i2 = int(np.argmax(d0 + np.linalg.norm(pos - pos[i1], axis=1)))
+        idp = st.idp[:st.np].astype(np.int64)       # floating particles lie past npb, with the fluid
+        mks, nids, ids, ps, dis = [], [], [], [], []
+        blocks = self.case.blocks_of("moving") + self.case.blocks_of("floating")
+        for b in blocks:
+            sel = np.nonzero((idp >= b.begin) & (idp < b.begin + b.count))[0]
+            sel = sel[np.argsort(idp[sel], kind="stable")]
+            rid, rps, rdis = reference_particles(idp[sel], st.pos[sel].astype(np.float64))
+            k = len(rid)
+            pad = [k - 1] * (3 - k)
             mks.append(b.mktype)
-            ids += [int(st.idp[sel[i]]) for i in (i0, i1, i2)]
-            ps += [pos[i] for i in (i0, i1, i2)]
+            nids.append(k)
+            ids += [int(rid[i]) for i in list(range(k)) + pad]
+            ps += [rps[i] for i in list(range(k)) + pad]
+            dis += [float(rdis[i]) for i in list(range(k)) + pad]
         self.ref_ids = np.array(ids, dtype=np.int64)
-        return mks, np.array(ids, dtype=np.uint32), np.array(ps, dtype=np.float64)
+        return (mks, len(self.case.blocks_of("moving")), np.array(nids, dtype=np.uint32),
+                np.array(ids, dtype=np.uint32), np.array(ps, dtype=np.float64).reshape(-1, 3),
+                np.array(dis, dtype=np.float64))
 
     def motion_ref_positions(self) -> np.ndarray:
-        """Current positions of the reference particles (moving particles are never excluded)."""
+        """Current positions of the reference particles (moving and floating particles are never
+        excluded: a floating one leaving the domain aborts the run)."""
         st = self.state
-        order = np.argsort(st.idp[:self.npb])
-        k = order[np.searchsorted(st.idp[:self.npb], self.ref_ids, sorter=order)]
+        idp = st.idp[:st.np]
+        order = np.argsort(idp)
+        k = order[np.searchsorted(idp, self.ref_ids, sorter=order)]
         return st.pos[k].copy()
 
     # -- views -------------------------------------------------------------------------------
