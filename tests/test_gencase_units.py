@@ -253,6 +253,23 @@ def test_prism_vertex_order(tmp_path):
     assert outline.program.warnings and not filled.program.warnings
 
 
+SPEC_WEDGE = ('<setmkfluid mk="0" /><drawpoint x="0.6" y="0" z="0.6" /><setmkbound mk="10" /><drawprism>'
+              + "".join(f'<point x="#1.0{dx}" y="{y}" z="#0.5+0.1{dz}" />' for y in ("-0.1", "0.1")
+                        for dx, dz in (("", ""), ("{a}0.1/tandg(30)", "+0.1"), ("{b}0.1/tandg(30)", "+0.1")))
+              + "</drawprism>")
+
+
+@pytest.mark.parametrize("a,b,n", [
+    pytest.param("-", "+", 2925, id="filled"),
+    pytest.param("+", "-", 326, id="outline", marks=pytest.mark.xfail(
+        strict=True, reason="spec 5.6 gives GenCase's outline count (326), not its rule: ours is 304")),
+])
+def test_prism_vertex_order_spec_counts(tmp_path, a, b, n):
+    """The spec's 30-degree wedge (§5.6, §12: apex (1, 0.6), height 0.1, dp 0.0025) in both orders."""
+    c = make_case(tmp_path, SPEC_WEDGE.format(a=a, b=b), dp=0.0025, xmin=0.55, xmax=1.25)
+    assert len(block(c, "fixed", 10)) == n
+
+
 def test_initial_velocity(tmp_path):
     src = tmp_path / "V_Def.xml"
     body = ('<setmkfluid mk="0" /><drawbox><boxfill>solid</boxfill><point x="0" y="-1" z="0" />'
