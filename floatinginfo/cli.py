@@ -44,6 +44,19 @@ def _check_case(case, fi, path: Path) -> None:
     if found != want:
         raise DsphError(f"does not belong to this case: bodies (mkbound, begin, count, mass) {found} "
                         f"but Case.xml has {want}", path, element=case.file)
+    # the record at t = 0 holds Case.xml's <center> (a restarted run's file starts later: not checked)
+    first = fi.parts[0] if fi.parts else None
+    if first is None or first.time != 0:
+        return
+    tol = 1e-3 * float(case.constants.dp)
+    for k, b in enumerate(blocks):
+        c0 = np.asarray(first.center[k], dtype=np.float64)
+        cx = np.asarray(b.floating.center, dtype=np.float64)
+        if np.abs(c0 - cx).max() > tol:
+            raise DsphError(f"does not belong to this case: body mk={b.mk} starts at centre "
+                            f"({','.join(f'{v:g}' for v in c0)}) but Case.xml has "
+                            f"({','.join(f'{v:g}' for v in cx)}) (tolerance dp/1000)", path,
+                            element=case.file)
 
 
 def build_tables(opts: Options) -> dict[Path, Table]:

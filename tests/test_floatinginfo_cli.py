@@ -150,3 +150,22 @@ def test_no_motion_needs_only_partfloatinfo(run_copy, fixtures_dir):
         (run_copy / "data" / name).unlink()
     assert main(["-dirdata", str(run_copy / "data"), "-savemotion:0", "-savedata", str(run_copy / "F")]) == 0
     assert (run_copy / "F_mk60.csv").read_text() == real_text(fixtures_dir, "FloatingNoMotion_mk60.csv")
+
+
+@pytest.mark.parametrize("center, refused", [('x="0.7" y="0" z="0.45"', True),
+                                             ('x="0.5" y="0" z="0.45002"', True),
+                                             ('x="0.500005" y="0" z="0.45"', False)])
+def test_case_xml_with_the_body_elsewhere(run_copy, capsys, center, refused):
+    """Same body layout and mass but another initial centre: another case (tolerance dp/1000)."""
+    xml = run_copy / "Case.xml"
+    old = '<center x="0.5" y="0" z="0.45" '
+    assert xml.read_text().count(old) == 1
+    xml.write_text(xml.read_text().replace(old, f"<center {center} "))
+    rc = main(["-dirdata", str(run_copy / "data"), "-savemotion:0", "-savedata", str(run_copy / "F")])
+    err = capsys.readouterr().err
+    if refused:
+        assert rc == 1 and err.count("\n") == 1 and "does not belong to this case" in err, err
+        assert "centre" in err and "PartFloatInfo.ibi4" in err and str(xml) in err
+        assert not (run_copy / "F_mk60.csv").exists()
+    else:
+        assert rc == 0, err
