@@ -387,9 +387,6 @@ def test_impact_matches_real_dualsphysics(fixture_fall):
         np.testing.assert_allclose(o.fluforcelin[0, 2], r.fluforcelin[0, 2], rtol=1e-4, atol=1e-6)
 
 
-@pytest.mark.xfail(strict=True, reason="solver/runner.py run() passes case.nfloat (floating particles, 97) "
-                   "to dsph.parameters.format_runout(floating_count=...), which prints it as FloatingCount; "
-                   "DualSPHysics prints the number of bodies (len(case.blocks_of('floating')) = 1)")
 def test_run_out_floating_count_is_the_number_of_bodies(fixture_fall):
     """Run.out's ``FloatingCount=`` counts bodies (the real Run.out: 1, with 97 floating particles)."""
     real = (FIXTURES / "solver" / "cylinder_fall_2d" / "Run.out").read_text()
@@ -455,9 +452,6 @@ def test_study_cylinder_rasterised_as_the_real_gencase(tmp_path, dp, n_all, n_bo
     assert b.floating.massbody == pytest.approx(n_body * dp ** 2 * 500, rel=1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason="solver/runner.py run() logs no per-body data: Run.out has only "
-                   "FloatingCount and the particle summary, not each body's massbody, masspart, centre "
-                   "and inertia as used (issue 'Floating rigid bodies and floatinginfo', item 6)")
 @pytest.mark.parametrize("run_name", ["free_fall", "study_fall"])
 def test_run_out_reports_mass_centre_and_inertia_of_each_body(run_name, request):
     """For body mk 60, Run.out gives the massbody, masspart, centre and inertia tensor the solver
@@ -542,9 +536,6 @@ def test_floatinginfo_refuses_the_partfloatinfo_of_another_case(free_fall, tmp_p
     assert not (tmp_path / "csv").exists()
 
 
-@pytest.mark.xfail(strict=True, reason="floatinginfo/cli.py _check_case compares only (mkbound, begin, "
-                   "count, mass) of the bodies; the PART 0 record's centre, which is Case.xml's <center> at "
-                   "t = 0, is not compared, so the run of a case with the body drawn elsewhere is accepted")
 def test_floatinginfo_refuses_the_partfloatinfo_of_a_case_with_the_body_elsewhere(free_fall, tmp_path):
     """Same body (77 particles, 3.85 kg) drawn 0.2 m further along x: another case."""
     moved = build(variant(CASES / "FreeFall2D_Def.xml", tmp_path / "Moved_Def.xml",
