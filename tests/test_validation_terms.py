@@ -15,6 +15,7 @@ import pytest
 
 from solver.interaction import make_passes, pack_constants
 from solver.neighbours import CellGrid
+from solver.state import ParticleState
 
 H = 0.02
 RHO0, GAMMA, B = 1000.0, 7.0, 1.0e5
@@ -42,39 +43,39 @@ def tait32(rho) -> np.ndarray:
     return np.float32(B) * ((rho / np.float32(RHO0)) ** np.float32(GAMMA) - np.float32(1))
 
 
+def call_by_name(kernel, values: dict) -> None:
+    """Call a compiled pass with its arguments looked up by parameter name in ``values``, so that
+    work arrays the solver adds to the pass (shifting, SPS, ...) are found in its ParticleState."""
+    code = kernel.py_func.__code__
+    kernel(*[values[name] for name in code.co_varnames[:code.co_argcount]])
+
+
 def run_passes(ptype, rho, vel, *, visco=0.1, vbf=1.0, ddt=0, ddt_value=0.1):
     """The solver's fluid and bound passes on POS; returns (ace, ar, viscdt) in POS order."""
     ptype = np.asarray(ptype, dtype=np.uint8)
     order = np.argsort(ptype != FIXED, kind="stable")      # boundary block first, as the solver keeps it
     n = len(POS)
     npb = int(np.count_nonzero(ptype == FIXED))
-    pos = POS[order].copy()
-    velf = np.asarray(vel, dtype=np.float32)[order].copy()
-    rhof = np.asarray(rho, dtype=np.float32)[order].copy()
-    press = tait32(rhof)
+    st = ParticleState(n, npb, True, sps=True)
+    st.pos[:] = POS[order]
+    st.vel[:] = np.asarray(vel, dtype=np.float32)[order]
+    st.rho[:] = np.asarray(rho, dtype=np.float32)[order]
+    st.ptype[:] = ptype[order]
+    st.idp[:] = order
     grid = CellGrid(np.array([-0.1, -0.01, -0.1]), np.array([0.1, 0.01, 0.1]), 2 * H, False)
-    cell = np.zeros((n, 3), dtype=np.int32)
-    perm = np.zeros(n, dtype=np.int64)
-    outcode = np.zeros(n, dtype=np.uint8)
-    grid.divide(npb, n, pos, outcode, cell, perm)
-    order = order[perm]
-    pos, velf, rhof, press, cell = pos[perm], velf[perm], rhof[perm], press[perm], cell[perm]
-    pt = ptype[order]
+    grid.divide(npb, n, st.pos, st.outcode, st.cell, st.perm)
+    st.reorder(st.perm, n)
+    st.press[:] = tait32(st.rho)
+    st.mass[:] = np.where(st.ptype == FLUID, MF, MB)
     cte = pack_constants(h=H, kernel=2, dim3=False, cs0=CS0, visco=visco, visco_bound_factor=vbf,
                          ddt_value=ddt_value, gz=GZ, b=B, rho0=RHO0, gamma=GAMMA, massfluid=MF, massbound=MB)
-    fluid_pass, bound_pass = make_passes(False, 2, 1, ddt, False)
-    ace = np.zeros((n, 3), dtype=np.float32)
-    ar = np.zeros(n, dtype=np.float32)
-    viscdt = np.zeros(n, dtype=np.float32)
-    mass = np.where(pt == FLUID, MF, MB).astype(np.float32)
-    shiftacc = np.zeros((n, 4), dtype=np.float32)     # shifting sums, unused with shifting off
-    fluid_pass(npb, n, pos, velf, rhof, press, pt, mass, cell, grid.beginb, grid.beginf, grid.ncx, grid.ncy,
-               grid.ncz, cte, ace, ar, viscdt, shiftacc)
-    bound_pass(npb, pos, velf, rhof, pt, mass, cell, grid.beginf, grid.ncx, grid.ncy, grid.ncz, cte, ar,
-               viscdt)
-    back = np.empty(n, dtype=np.int64)
-    back[order] = np.arange(n)
-    return ace[back].astype(float), ar[back].astype(float), viscdt[back].astype(float)
+    values = {name: getattr(st, name) for name in vars(st)}
+    values.update(npb=npb, npt=n, beginb=grid.beginb, beginf=grid.beginf, ncx=grid.ncx, ncy=grid.ncy,
+                  ncz=grid.ncz, cte=cte)
+    for kernel in make_passes(False, 2, 1, ddt, False):
+        call_by_name(kernel, values)
+    back = np.argsort(st.idp)
+    return st.ace[back].astype(float), st.ar[back].astype(float), st.viscdt[back].astype(float)
 
 
 def pairs(i: int, ptype):
