@@ -74,6 +74,8 @@ RUNS = [
         ("-verlet",)),
     Run("still_water_deep", "still water 0.5 x 1.0 m (H/dp = 40), 10 s, Symplectic", STILL,
         {"tankL": "0.5", "depth": "1.0"}, 0.025),
+    Run("still_water_deep_verlet", "still water 0.5 x 1.0 m (H/dp = 40), 10 s, Verlet", STILL,
+        {"tankL": "0.5", "depth": "1.0"}, 0.025, ("-verlet",)),
     Run("still_water_ddt0", "still water as above, no density diffusion", STILL, {}, 0.025, ("-ddt:0",)),
     Run("still_water_molteni", "still water as above, Molteni DDT 0.1", STILL, {}, 0.025, ("-ddt:1",)),
     Run("entry_v20", "cylinder entry at 20 m/s (c0 400 m/s)", ENTRY, _entry(20), 0.02),
