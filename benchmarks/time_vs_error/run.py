@@ -264,6 +264,7 @@ def draw(df: pd.DataFrame) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullFormatter
 
     fig, axes = plt.subplots(1, len(CASES), figsize=(6 * len(CASES), 4.8))
     for ax, case in zip(np.atleast_1d(axes), CASES.values()):
@@ -284,6 +285,8 @@ def draw(df: pd.DataFrame) -> None:
         ax.set_ylabel({"mean_dev_cw": "mean |C_S - C_S,CW| / C_S,CW, 0.1 <= vt/r <= 1",
                        "rms_err_D": "RMS error of penetration / D"}[col])
         ax.set_title({"cylinder": "cylinder forced entry 5 m/s", "fall": "HB free fall"}[case.name])
+        ax.xaxis.set_minor_formatter(NullFormatter())   # minor labels of a short log axis overlap
+        ax.yaxis.set_minor_formatter(NullFormatter())
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
     fig.tight_layout()
