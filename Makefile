@@ -6,10 +6,11 @@ PY     := $(VENV)/bin/python
 
 .PHONY: test example bench clean
 
-$(VENV)/.installed: pyproject.toml
+# Reinstall when a package appears: the editable install maps the packages it saw.
+$(VENV)/.installed: pyproject.toml $(wildcard */__init__.py)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[test]' --config-settings editable_mode=compat
+	$(PY) -m pip install -q -e '.[test]'
 	touch $@
 
 test: $(VENV)/.installed
