@@ -11,7 +11,9 @@ angles theta, initial world-frame inertia I0), one update with step tau:
    ``F_fl = m_p sum a_p``, ``tau_fl = m_p sum (r_p - c) x a_p`` (a_p = interaction acceleration
    ``Ace`` without gravity);
 2. ``A = (F_fl + F_ext + M g) / M``, ``alpha = I^-1 (tau_fl + tau_ext)`` with
-   ``I = R I0 R^T``, ``R = Rx(theta_x) Ry(theta_y) Rz(theta_z)``;
+   ``I = R I0 R^T``, ``R = Rx(theta_x) Ry(theta_y) Rz(theta_z)``; an I0 singular only about
+   axes the body cannot turn about (2-D: x, z; rotationDOF 0) is solved on the free axes alone
+   (alpha 0 about the locked ones); singular about a free axis is refused;
 3. explicit Euler from the stored state: ``c' = c + tau V`` (old V), ``V' = V + tau A``,
    ``Omega' = Omega + tau alpha`` (2-D: ``V_y = 0``, ``c_y`` fixed, ``Omega_x = Omega_z = 0``);
    imposed velocities (``linearvel``/``angularvel`` tables at time t) overwrite components, then
@@ -310,8 +312,6 @@ class FloatingSystem:
                 raise DsphError(f"floating block mk={b.mk} does not follow the previous one", file)
             if b.mass <= 0:
                 raise DsphError(f"floating mk={b.mk}: massbody must be > 0", file)
-            if abs(np.linalg.det(b.inertia)) == 0:
-                raise DsphError(f"floating mk={b.mk}: the inertia tensor is singular", file)
         self.nfloat = int(self.count.sum())
         self.body_of = np.repeat(np.arange(nb), self.count)
         self.mass = np.array([b.mass for b in bodies])
@@ -329,6 +329,18 @@ class FloatingSystem:
             self.ang_dof[:, [0, 2]] = False
             self.vel[:, 1] = 0
             self.omega[:, [0, 2]] = 0
+        # alpha = I^-1 tau needs I invertible; where it is singular only about axes the body cannot
+        # turn about (2-D: x and z; rotationDOF 0), alpha is solved on the free axes alone.
+        self.reduced = np.zeros(nb, dtype=bool)
+        for k, b in enumerate(bodies):
+            if abs(np.linalg.det(b.inertia)) != 0:
+                continue
+            free = self.ang_dof[k]
+            if free.any() and abs(np.linalg.det(b.inertia[np.ix_(free, free)])) == 0:
+                axes = ",".join("xyz"[i] for i in np.nonzero(free)[0])
+                raise DsphError(f"floating mk={b.mk}: the inertia tensor is singular about the free "
+                                f"rotation axes ({axes})", file, element="inertia")
+            self.reduced[k] = True
         self.nsteps = 0
         self._saved = self._record(0.0, 0, np.zeros((nb, 3)), np.zeros((nb, 3)), np.zeros((nb, 3)),
                                    np.zeros((nb, 3)), np.zeros((nb, 3)), np.zeros((nb, 3)))
@@ -391,7 +403,13 @@ class FloatingSystem:
         aceang = np.zeros((nb, 3))
         for k, b in enumerate(self.bodies):
             r = rot_matrix3(self.angles[k])
-            aceang[k] = np.linalg.solve(r @ b.inertia @ r.T, fang[k] + eang[k])
+            inertia = r @ b.inertia @ r.T
+            if self.reduced[k]:          # singular only about locked axes: solve on the free ones
+                free = np.nonzero(self.ang_dof[k])[0]
+                if len(free):
+                    aceang[k, free] = np.linalg.solve(inertia[np.ix_(free, free)], (fang[k] + eang[k])[free])
+            else:
+                aceang[k] = np.linalg.solve(inertia, fang[k] + eang[k])
         pre_lin, pre_ang = np.float32(acelin), np.float32(aceang)
         center = self.center + tau * self.vel
         v_new = self.vel + tau * acelin

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from lxml import etree
 
+from dsph.errors import DsphError
 from solver.floating import FloatingBody, FloatingSystem, TimeTable
 
 G = np.array([0.0, 0.0, -9.81])
@@ -226,3 +227,37 @@ def test_record_follows_every_update_for_forced_parts():
     np.testing.assert_array_equal(rec.center, fs.center)
     assert rec.fvel[0, 2] == pytest.approx(-9.81 * t, rel=1e-5)
     assert fs.float_info_part(1, step=77).step == 77
+
+
+def test_inertia_singular_only_about_locked_axes():
+    """A 2-D one-row plate (I_xx = 0: every particle on z = c_z = 0) turns about y with
+    alpha = tau_y / I_yy; a 3-D body with I_zz = 0 and rotation about z locked turns about x, y.
+    Singular about a free axis (2-D, I_yy = 0) is refused, naming the axis."""
+    x = np.arange(-0.05, 0.0501, 0.01)
+    plate = np.column_stack([x, np.zeros_like(x), np.zeros_like(x)])
+    iyy = 0.1 * np.sum(x ** 2)                    # point masses 0.1 about the centre (0, 0, 0)
+    body = FloatingBody(mkbound=50, mk=60, begin=100, count=len(plate), mass=1.1, massp=0.1,
+                        center=np.zeros(3), inertia=np.diag([0.0, iyy, iyy]))
+    fs = FloatingSystem([body], np.zeros(3), data2d=True)
+    beta = np.array([0.0, 2.0, 0.0])
+    pos, vel = plate.copy(), np.zeros((len(plate), 3), dtype=np.float32)
+    ace_fn = lambda p: np.cross(beta, p - fs.center[0]).astype(np.float32)
+    t = symplectic(fs, pos, vel, ace_fn, 1e-4, 100)
+    assert fs.fomega[0, 1] == pytest.approx(2.0 * t, rel=1e-3)
+    assert np.isfinite(pos).all()
+    # 3-D, rotation about z locked, I_zz = 0 (a rod along z): torque about x still turns it
+    z = np.arange(-2, 3) * 0.01
+    rod = np.column_stack([np.zeros(5), np.zeros(5), z])
+    ixx = 0.2 * np.sum(z ** 2)
+    b3 = FloatingBody(mkbound=50, mk=60, begin=100, count=5, mass=1.0, massp=0.2, center=np.zeros(3),
+                      inertia=np.diag([ixx, ixx, 0.0]), rotation_dof=np.array([1, 1, 0]))
+    fs3 = FloatingSystem([b3], np.zeros(3), data2d=False)
+    beta3 = np.array([3.0, 0.0, 0.0])
+    pos3, vel3 = rod.copy(), np.zeros((5, 3), dtype=np.float32)
+    t3 = symplectic(fs3, pos3, vel3, lambda p: np.cross(beta3, p - fs3.center[0]).astype(np.float32),
+                    1e-4, 100)
+    assert fs3.fomega[0, 0] == pytest.approx(3.0 * t3, rel=1e-3) and fs3.fomega[0, 2] == 0
+    with pytest.raises(DsphError, match=r"singular about the free rotation axes \(y\)"):
+        FloatingSystem([FloatingBody(mkbound=50, mk=60, begin=100, count=len(plate), mass=1.1, massp=0.1,
+                                     center=plate.mean(axis=0), inertia=np.diag([1.0, 0.0, 1.0]))],
+                       np.zeros(3), data2d=True)

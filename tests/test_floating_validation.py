@@ -506,10 +506,6 @@ def test_dualsphysics_refuses_a_singular_inertia_with_free_rotation(tmp_path):
     assert not (tmp_path / "data" / "Part_0000.bi4").exists()
 
 
-@pytest.mark.xfail(strict=True, reason="solver/floating.py FloatingSystem.__init__ refuses det(I0) == 0 for "
-                   "every body, also when the singular directions cannot rotate: 2-D locks rotation about "
-                   "x and z (only I_yy is used, spec solver-numerics.md 4.2-4.3), and rotationDOF can lock "
-                   "axes; a 2-D one-row plate (I_xx = 0) cannot be simulated")
 @pytest.mark.parametrize("edit", [
     ('<size x="0.1" y="0.2" z="0.06" />\n                    </drawbox>\n                </mainlist>',
      '<size x="0.1" y="0.2" z="0" />\n                    </drawbox>\n                </mainlist>'),
