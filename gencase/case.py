@@ -172,7 +172,12 @@ def build_case(source: Path, name: str, dp_override: float | None = None,
         if mk not in drawn_bound:
             raise rd.error(el, f"no boundary particles with mkbound {mk} were drawn")
     if not np.any(prog.labels < 0):
-        raise rd.error(rd.child(geometry, "commands"), "the case has no fluid particles")
+        # GenCase accepts a dry case (depth 0, spec §2.2) as long as a speed of sound follows
+        # from fixed constants; with everything automatic cs0 would be 0.
+        if cd.speedsound.auto and cd.speedsystem.auto and cd.hswl.auto:
+            raise rd.error(rd.child(geometry, "commands"), "the case has no fluid particles: fix "
+                           "speedsound, speedsystem or hswl (auto=\"false\") to give a speed of sound")
+        prog.warnings.append("the case has no fluid particles (depth 0)")
 
     parts = collect(prog.labels, lat, cd, set(movers), set(floats), fluidcount)
     d, depth, how = fluid_depth(parts, prog.labels, lat, cd.rhopgradient, set(floats))

@@ -134,9 +134,6 @@ def test_free_fall_is_the_discrete_rigid_body_update(free_fall):
         np.testing.assert_array_equal(rec.fluforcelin, 0)
 
 
-@pytest.mark.xfail(strict=True, reason="gencase/case.py build refuses 'the case has no fluid particles'; the "
-                   "real GenCase accepts it with a warning, depth 0, cs0 from a fixed speedsound "
-                   "(gencase-xml.md 2.2 [V])")
 def test_gencase_accepts_a_body_without_any_fluid(tmp_path):
     """The free-fall box without the water block beside it: a valid case (speed of sound given)."""
     text = (CASES / "FreeFall2D_Def.xml").read_text()

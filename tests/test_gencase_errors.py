@@ -127,7 +127,8 @@ def test_no_fluid(tmp_path, capsys):
     text = BASE.replace('<setmkfluid mk="0" />', "<setmkvoid />")
     msg, src = _run(tmp_path, capsys, text)
     line = text.splitlines().index("            <commands>") + 1
-    assert msg == f"gencase: {src}:{line}: commands: the case has no fluid particles"
+    assert msg == (f"gencase: {src}:{line}: commands: the case has no fluid particles: fix speedsound, "
+                   'speedsystem or hswl (auto="false") to give a speed of sound')
 
 
 def test_two_floatings_for_one_mk(tmp_path, capsys):
