@@ -469,7 +469,7 @@ class Program:
         for v in self._layers(el):
             d = v * self.lat.dp
             u = (p[1] - p[0]) / np.linalg.norm(p[1] - p[0])
-            self._shape(el, shapes.Cylinder(p[0] - d * u, p[1] + d * u, r + d))
+            self._shape(el, shapes.Cylinder(p[0] - d * u, p[1] + d * u, r + d, self.lat.dp))
 
     def c_drawsphere(self, el):
         c = self.world(self._points(el, 1, 1))[0]

@@ -7,7 +7,11 @@ output of the fixtures):
 * ``full``  = inside, or near an unmasked face. Near = within 0.6 dp of a cylinder's tube (a disc of
   radius R then holds the nodes with r <= R + 0.6 dp: 97 and 349 nodes for R/dp = 5, 10 in the
   fixtures, 1605 and 5177 for R/dp = 22, 40 in the spec's real runs, whose face-only count 296 it
-  also gives); within 0.6 dp * max_i |n_i| of a planar face of normal n, i.e. 0.6 dp measured along
+  also gives). The radius is first rounded to a whole number of dp (ties upwards): R = 0.055 at
+  dp 0.01 (5.5 dp) is drawn as 6 dp, 137 nodes with r <= 6.6 dp as the real GenCase (perf-reference:
+  11 422 particles, 137 in the body; 421 at dp 0.005, R = 11 dp); an unrounded 5.5 dp gives 121 and
+  no band width fits all six real counts (5.5 dp needs 0.9..1.2 dp, whole radii 0.56..0.61 dp).
+  Within 0.6 dp * max_i |n_i| of a planar face of normal n, i.e. 0.6 dp measured along
   the lattice axis closest to the normal (the 30-degree wedge: 211 nodes in the fixture, 2925 in the
   spec's full-size real run); within dp/2 of a line or point;
 * ``solid`` = inside only; ``face`` = within dp/2 of an unmasked face; ``wire`` = within dp/2 of an
@@ -169,8 +173,11 @@ class Cylinder(Shape):
 
     NSIDES = 24  # polygon sides of the shape file (GenCase's _Actual.vtk has 24 for any radius)
 
-    def __init__(self, p1: np.ndarray, p2: np.ndarray, radius: float):
-        self.p1, self.p2, self.r = np.asarray(p1, float), np.asarray(p2, float), float(radius)
+    def __init__(self, p1: np.ndarray, p2: np.ndarray, radius: float, dp: float | None = None):
+        self.p1, self.p2 = np.asarray(p1, float), np.asarray(p2, float)
+        self.r = float(radius)  # the actual radius: shape files (``polygons``)
+        # the rasterised radius: a whole number of dp, to the nearest (ties upwards, as box corners)
+        self.rr = self.r if dp is None else float(np.floor(self.r / dp + 0.5)) * dp
         axis = self.p2 - self.p1
         self.length = float(np.linalg.norm(axis))
         self.u = axis / self.length
@@ -182,14 +189,15 @@ class Cylinder(Shape):
         return t, r
 
     def bbox(self):
-        lo = np.minimum(self.p1, self.p2) - self.r
-        hi = np.maximum(self.p1, self.p2) + self.r
+        rad = max(self.r, self.rr)
+        lo = np.minimum(self.p1, self.p2) - rad
+        hi = np.maximum(self.p1, self.p2) + rad
         return lo, hi
 
     def inside(self, p):
         t, r = self._tr(p)
         e = _TOL * self.length  # nodes on the surface count as inside whatever the round-off
-        return (t >= -e) & (t <= self.length + e) & (r <= self.r * (1 + _TOL))
+        return (t >= -e) & (t <= self.length + e) & (r <= self.rr * (1 + _TOL))
 
     def face_ids(self):
         return [1, 2, 3]
@@ -202,13 +210,13 @@ class Cylinder(Shape):
         t, r = self._tr(p)
         if face == 3:
             dt = np.maximum(np.maximum(-t, t - self.length), 0.0)
-            return np.hypot(r - self.r, dt)
+            return np.hypot(r - self.rr, dt)
         tc = t if face == 1 else t - self.length
-        return np.hypot(np.maximum(r - self.r, 0.0), tc)
+        return np.hypot(np.maximum(r - self.rr, 0.0), tc)
 
     def edge_distance(self, p):
         t, r = self._tr(p)
-        return np.minimum(np.hypot(r - self.r, t), np.hypot(r - self.r, t - self.length))
+        return np.minimum(np.hypot(r - self.rr, t), np.hypot(r - self.rr, t - self.length))
 
     def _ring(self, centre):
         e1 = np.cross(self.u, [0.0, 0.0, 1.0] if abs(self.u[2]) < 0.9 else [1.0, 0.0, 0.0])

@@ -433,9 +433,7 @@ def body_report_numbers(run_out: str, mk: int) -> list[float]:
 
 
 @pytest.mark.parametrize("dp, n_all, n_body", [
-    pytest.param(0.01, 11422, 137, marks=pytest.mark.xfail(
-        strict=True, reason="gencase draw of the disc (drawcylinder, R = 5.5 dp): 121 nodes (r <= R + 0.6 "
-        "dp) where the real GenCase took 137 (r up to 6.4 dp, r^2 = 41 dp^2); fixed and fluid counts agree")),
+    (0.01, 11422, 137),
     (0.005, 42976, 421)])
 def test_study_cylinder_rasterised_as_the_real_gencase(tmp_path, dp, n_all, n_body):
     """shared/cases/CaseCylinderFall2D_Def.xml: particles (body) of the real GenCase runs in
