@@ -449,7 +449,8 @@ def test_study_cylinder_rasterised_as_the_real_gencase(tmp_path, dp, n_all, n_bo
 def test_run_out_reports_mass_centre_and_inertia_of_each_body(run_name, request):
     """For body mk 60, Run.out gives the massbody, masspart, centre and inertia tensor the solver
     uses: the values of Case.xml (%g-rounded: 1e-4 relative).  The study cylinder at dp 0.01
-    weighs 6.05 kg/m once rasterised (121 particles), not pi r^2 rho = 4.75 kg/m."""
+    weighs 6.85 kg/m once rasterised (137 particles, as the real GenCase: perf-reference.md), not
+    pi r^2 rho = 4.75 kg/m."""
     run = request.getfixturevalue(run_name)
     fd = body(run / "Case.xml").floating
     got = body_report_numbers((run / "Run.out").read_text(), MK)
@@ -459,7 +460,7 @@ def test_run_out_reports_mass_centre_and_inertia_of_each_body(run_name, request)
         assert any(math.isclose(v, g, rel_tol=1e-4, abs_tol=zero) for g in got), \
             f"{v:g} not in the body report {got}"
     if run_name == "study_fall":
-        assert fd.massbody == pytest.approx(121 * 0.01 ** 2 * 500, rel=1e-9)
+        assert fd.massbody == pytest.approx(137 * 0.01 ** 2 * 500, rel=1e-9)
 
 
 # ---------------------------------------------------------------------------------------------
