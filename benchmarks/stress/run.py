@@ -37,6 +37,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1]))
 
 from benchmarks.time_vs_error import pipeline  # noqa: E402
+from dsph.atomic import atomic_path, write_text  # noqa: E402
 from examples.common import casedata, setvars  # noqa: E402
 
 EXAMPLES = pipeline.REPO / "examples"
@@ -199,7 +200,7 @@ def run_one(run: Run, workdir: Path, threads: int, redo: bool, recheck: bool = F
     else:
         row = _execute(run, folder, threads, redo)
     row |= examine(run, folder, row["status"] == "ok")
-    result_file.write_text(json.dumps(row, indent=1))
+    write_text(result_file, json.dumps(row, indent=1))
     return row
 
 
@@ -262,12 +263,13 @@ def write_table(rows: list[dict]) -> pd.DataFrame:
     order = {r.name: i for i, r in enumerate(RUNS)}
     df = pd.DataFrame(rows)
     df = df.iloc[np.argsort([order.get(n, len(order)) for n in df["name"]], kind="stable")]
-    df.to_csv(HERE / "results.csv", index=False, float_format="%.6g")
+    with atomic_path(HERE / "results.csv") as tmp:
+        df.to_csv(tmp, index=False, float_format="%.6g")
     cols = [c for c in COLUMNS if c in df]
     lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     for _, r in df.iterrows():
         lines.append("| " + " | ".join(_fmt(r.get(c)) for c in cols) + " |")
-    (HERE / "results.md").write_text("\n".join(lines) + "\n")
+    write_text(HERE / "results.md", "\n".join(lines) + "\n")
     return df
 
 

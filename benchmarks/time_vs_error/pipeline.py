@@ -24,6 +24,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from dsph.atomic import write_text
+
 REPO = Path(__file__).resolve().parents[2]
 SHARED = REPO.parent / "shared"
 BIN = Path(sys.executable).parent
@@ -104,7 +106,7 @@ def run_steps(steps: list[tuple[str, list[str]]], folder: Path, timeout_s: float
         res = run_step(name, cmd, folder, timeout_s)
         if not res.ok:
             return res
-        stamp.write_text(f"{res.wall_s:.3f} s\n")
+        write_text(stamp, f"{res.wall_s:.3f} s\n")
     return res
 
 

@@ -45,6 +45,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1]))
 
 from benchmarks.time_vs_error import pipeline  # noqa: E402
+from dsph.atomic import atomic_path, write_text  # noqa: E402
 from examples.common import analysis, setvars  # noqa: E402
 
 EXAMPLES = pipeline.REPO / "examples"
@@ -154,7 +155,7 @@ def run_one(case: Case, variant: str, dp: float, workdir: Path, threads: int, ti
     if row["status"] == "ok":
         row.update(errors(case, folder))
     row["disk_MB"] = pipeline.disk_usage(folder) / 1e6
-    result_file.write_text(json.dumps(row, indent=1))
+    write_text(result_file, json.dumps(row, indent=1))
     return row
 
 
@@ -230,7 +231,8 @@ def write_table(rows: list[dict]) -> pd.DataFrame:
         if case.errors[0] in df:
             df.loc[sel, "order"] = observed_orders(df[sel], case.errors[0])
     df["particle_steps_per_s"] = df["np"] * df["steps"] / df["tsim_s"]
-    df.to_csv(HERE / "results.csv", index=False, float_format="%.6g")
+    with atomic_path(HERE / "results.csv") as tmp:
+        df.to_csv(tmp, index=False, float_format="%.6g")
     lines = []
     for case in CASES.values():
         d = df[df["case"] == case.name]
@@ -246,7 +248,7 @@ def write_table(rows: list[dict]) -> pd.DataFrame:
         lines += ["", "DualSPHysics 5.4 (perf-reference.md, 2 threads, quiet machine): "
                   + ", ".join(f"dp {r.dp:g}: {r.tsim_s:g} s, {case.errors[0]} {r.error:.3g}"
                               for r in ref.itertuples()), ""]
-    (HERE / "results.md").write_text("\n".join(lines) + "\n")
+    write_text(HERE / "results.md", "\n".join(lines) + "\n")
     return df
 
 
@@ -290,7 +292,8 @@ def draw(df: pd.DataFrame) -> None:
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(HERE / "time_vs_error.png", dpi=120)
+    with atomic_path(HERE / "time_vs_error.png") as tmp:
+        fig.savefig(tmp, dpi=120, format="png")
     plt.close(fig)
 
 
