@@ -83,7 +83,7 @@ CASES = {
         {"rhoBody": "500", "tankL": "2.0", "depth": "0.5", "tMax": "0.5"},
         {"constantsdef.coefh": "1.2", "constantsdef.coefsound": "20"},
         (),
-        ("rms_err_D", "max_err_D", "body_mass_err"),
+        ("rms_err_D", "max_err_D", "rms_err_D_pc", "max_err_D_pc", "body_mass_err"),
         "Half-buoyant free fall", "RMS error"),
 }
 
@@ -126,7 +126,36 @@ def errors(case: Case, folder: Path) -> dict[str, float]:
         # 2-D body mass per unit length against rho_b pi r^2 (the particle body is heavier at coarse dp)
         mass = _floating_mass(folder / "Case.xml")
         s["body_mass_err"] = mass / (p["rhoBody"] * math.pi * p["cylR"] ** 2) - 1.0
+        s |= _fall_errors_particle_contact(folder, df, p)
     return {k: float(s[k]) for k in case.errors} | {k: s[k] for k in ("force_source",) if k in s}
+
+
+def _fall_errors_particle_contact(folder: Path, df: pd.DataFrame, p: dict) -> dict[str, float]:
+    """RMS/max error of the fall with perf-reference.md's contact: the lowest body particle reaching the
+    top fluid layer (of Part_0000); penetration of the centre from its height at that time."""
+    from dsph.files import read_part
+
+    from examples.common import casedata, slamming
+
+    parts = sorted((folder / "data").glob("Part_*.bi4"))
+    d0 = read_part(parts[0])
+    top = d0.pos[d0.ptype == 3, 2].max()
+    t, gap = [], []
+    for part in parts:
+        d = read_part(part)
+        t.append(d.time)
+        gap.append(d.pos[d.ptype == 2, 2].min() - top)
+    t_c = slamming.crossing_time(np.array(t), np.array(gap), 0.0)
+    d = 2 * p["cylR"]
+    g = abs(p["gravity_z"])
+    time = df["time"].to_numpy(float)
+    zc = p["depth"] + p["cylR"] - df["pen"].to_numpy(float) * d      # back from analysis.fall_penetration
+    pen = (np.interp(t_c, time, zc) - zc) / d
+    exp = casedata.read_ref("greenhow_lin_1983_HB_experimental_sun2018")
+    err = slamming.deviations_at((time - t_c) * math.sqrt(g / d), pen, exp["t_sqrt_g_over_D"],
+                                 exp["penetration_over_D"])
+    return {"rms_err_D_pc": float(np.sqrt(np.mean(err ** 2))) if len(err) else math.nan,
+            "max_err_D_pc": float(np.max(np.abs(err))) if len(err) else math.nan}
 
 
 def _floating_mass(case_xml: Path) -> float:
