@@ -19,6 +19,7 @@ import numpy as np
 
 from dsph.casexml import CaseXml
 from dsph.parameters import SimulationDomain
+from solver.periodic import Periodicity
 
 
 def f32(v: float) -> float:
@@ -61,6 +62,8 @@ class RunConfig:
     mapmax: np.ndarray
     border_min: np.ndarray
     border_max: np.ndarray
+    #: periodic axes and image offsets (:mod:`solver.periodic`), None without periodicity
+    periodic: Periodicity | None = None
 
     @classmethod
     def build(cls, case: CaseXml, params: dict, case_pos_min, case_pos_max) -> "RunConfig":
@@ -74,6 +77,11 @@ class RunConfig:
         dom = case.domain or SimulationDomain.default()
         border_min, border_max = SimulationDomain.default().limits(case_pos_min, case_pos_max, h)
         mapmin, mapmax = dom.limits(case_pos_min, case_pos_max, h)
+        periodic = Periodicity.from_params(params, c.dim == 3, case.file)
+        if periodic is not None:
+            # Periodic axes: particle box ±dp/2 (§6); the period is that size.
+            mapmin, mapmax = periodic.domain(mapmin, mapmax, case_pos_min, case_pos_max, float(c.dp))
+            periodic.check_size(h, case.file)
         cfl = float(c.cflnumber)  # kept in double: the first dt of the fixtures is 0.2*h/cs0 exactly
         return cls(params=params, dim3=c.dim == 3, posy2d=float(c.data2dposy or 0.0), h=h, b=f32(c.b),
                    gamma=f32(c.gamma), rho0=f32(c.rhop0), massfluid=f32(c.massfluid),
@@ -81,7 +89,7 @@ class RunConfig:
                    gravity=np.array(c.gravity, dtype=np.float32), cs0=cs0, dtini=dtini, dtmin=dtmin,
                    scell=scell, movlimit=f32(np.float32(scell) * np.float32(0.9)),
                    mapmin=np.asarray(mapmin, dtype=np.float64), mapmax=np.asarray(mapmax, dtype=np.float64),
-                   border_min=border_min, border_max=border_max)
+                   border_min=border_min, border_max=border_max, periodic=periodic)
 
     def p(self, key: str):
         """A resolved parameter value."""

@@ -270,7 +270,8 @@ def _bound_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pos, vel, rho, ptyp
 _PASS_CACHE: dict = {}
 
 
-def make_passes(dim3: bool, kernel: int, visco_kind: int, ddt: int, floating: bool, shift: int = 0):
+def make_passes(dim3: bool, kernel: int, visco_kind: int, ddt: int, floating: bool, shift: int = 0,
+                periodic: bool = False):
     """Compiled ``(fluid_pass, bound_pass)`` for one feature set (built once, cached on disk).
 
     ``fluid_pass(npb, npt, pos, vel, rho, press, ptype, mass, cell, beginb, beginf, ncx, ncy,
@@ -282,18 +283,36 @@ def make_passes(dim3: bool, kernel: int, visco_kind: int, ddt: int, floating: bo
     ``cell`` holds the (cx, cy, cz) cell of every particle, ``beginb``/``beginf`` the first index
     of every cell in the boundary / fluid block (length ncells+1, cell index ``cx + ncx*(cy + ncy*cz)``).
     Summation grouping as DualSPHysics: ``ace = ff + fb``, ``rhodot = (ff + fb) + (Dff + Dfb)``.
+
+    ``periodic=True`` (:mod:`solver.periodic`) compiles the variant with periodic images: both
+    passes take three more arguments, ``shifts`` ((n, 3) float64 image offsets, the zero shift
+    first), ``mapmin`` and ``scell``; after the ordinary cells, the neighbours of ``r_a - s`` for
+    every further shift ``s`` are summed in the cells around that point.  The non-periodic
+    variant compiles those loops out (no per-pair cost).
     """
-    key = (bool(dim3), int(kernel), int(visco_kind), int(ddt), bool(floating), int(shift))
+    key = (bool(dim3), int(kernel), int(visco_kind), int(ddt), bool(floating), int(shift), bool(periodic))
     if key not in _PASS_CACHE:
-        _PASS_CACHE[key] = _build_passes(*key)
+        fluid_pass, bound_pass = _build_passes(*key)
+        _PASS_CACHE[key] = (fluid_pass, bound_pass)
     return _PASS_CACHE[key]
 
 
-def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift):
+@njit(cache=True, inline="always", error_model="numpy")
+def image_cells(px, py, pz, mapmin, scell, ncx, ncy, ncz, dim3):
+    """Clipped cell ranges (x0, x1, y0, y1, z0, z1) around the point (px, py, pz) of an image."""
+    cx = int(np.floor((px - mapmin[0]) / scell))
+    cy = int(np.floor((py - mapmin[1]) / scell)) if dim3 else 0
+    cz = int(np.floor((pz - mapmin[2]) / scell))
+    return (max(cx - 1, 0), min(cx + 1, ncx - 1), max(cy - 1, 0) if dim3 else 0,
+            min(cy + 1, ncy - 1) if dim3 else 0, max(cz - 1, 0), min(cz + 1, ncz - 1))
+
+
+def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift, periodic):
     @njit(cache=True, parallel=True, error_model="numpy")
     def fluid_pass(npb, npt, pos, vel, rho, press, ptype, mass, cell, beginb, beginf, ncx, ncy, ncz,
-                   cte, ace, ar, viscdt, shiftacc, tau, gradvel):
+                   cte, ace, ar, viscdt, shiftacc, tau, gradvel, shifts, mapmin, scell):
         zero = np.float32(0.0)
+        nshift = shifts.shape[0] if periodic else 1
         for a in prange(npb, npt):
             pax = pos[a, 0]
             pay = pos[a, 1]
@@ -326,6 +345,20 @@ def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift):
                     ff = _fluid_range(beginf[base + x0], beginf[base + x1 + 1], pax, pay, paz, vax, vay,
                                       vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte, ff, taua, tau,
                                       dim3, kernel, visco_kind, ddt, floating, shift, False)
+            if periodic:
+                for k in range(1, nshift):
+                    qx = pax - shifts[k, 0]
+                    qy = pay - shifts[k, 1]
+                    qz = paz - shifts[k, 2]
+                    i0, i1, j0, j1, k0, k1 = image_cells(qx, qy, qz, mapmin, scell, ncx, ncy, ncz, dim3)
+                    for z in range(k0, k1 + 1):
+                        for y in range(j0, j1 + 1):
+                            base = ncx * (y + ncy * z)
+                            if i0 <= i1:
+                                ff = _fluid_range(beginf[base + i0], beginf[base + i1 + 1], qx, qy, qz, vax,
+                                                  vay, vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte,
+                                                  ff, taua, tau, dim3, kernel, visco_kind, ddt, floating,
+                                                  shift, False)
             fb = (zero, zero, zero, zero, zero, zero, ff[6], zero, zero, zero, zero, ff[11],
                   ff[12], ff[13], ff[14], ff[15], ff[16], ff[17])
             for z in range(z0, z1 + 1):
@@ -334,6 +367,20 @@ def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift):
                     fb = _fluid_range(beginb[base + x0], beginb[base + x1 + 1], pax, pay, paz, vax, vay,
                                       vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte, fb, taua, tau,
                                       dim3, kernel, visco_kind, ddt, floating, shift, True)
+            if periodic:
+                for k in range(1, nshift):
+                    qx = pax - shifts[k, 0]
+                    qy = pay - shifts[k, 1]
+                    qz = paz - shifts[k, 2]
+                    i0, i1, j0, j1, k0, k1 = image_cells(qx, qy, qz, mapmin, scell, ncx, ncy, ncz, dim3)
+                    for z in range(k0, k1 + 1):
+                        for y in range(j0, j1 + 1):
+                            base = ncx * (y + ncy * z)
+                            if i0 <= i1:
+                                fb = _fluid_range(beginb[base + i0], beginb[base + i1 + 1], qx, qy, qz, vax,
+                                                  vay, vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte,
+                                                  fb, taua, tau, dim3, kernel, visco_kind, ddt, floating,
+                                                  shift, True)
             ace[a, 0] = ff[0] + fb[0]
             ace[a, 1] = (ff[1] + fb[1]) if dim3 else zero
             ace[a, 2] = ff[2] + fb[2]
@@ -359,8 +406,10 @@ def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift):
                     shiftacc[a, 3] = ff[10] + fb[10]
 
     @njit(cache=True, parallel=True, error_model="numpy")
-    def bound_pass(npb, pos, vel, rho, ptype, mass, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt):
+    def bound_pass(npb, pos, vel, rho, ptype, mass, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt, shifts,
+                   mapmin, scell):
         zero = np.float32(0.0)
+        nshift = shifts.shape[0] if periodic else 1
         for a in prange(npb):
             cx = cell[a, 0]
             cy = cell[a, 1]
@@ -378,10 +427,39 @@ def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift):
                                              pos[a, 1], pos[a, 2], vel[a, 0], vel[a, 1], vel[a, 2],
                                              rho[a], pos, vel, rho, ptype, mass, cte, arp, visc,
                                              dim3, kernel, floating)
+            if periodic:
+                for k in range(1, nshift):
+                    qx = pos[a, 0] - shifts[k, 0]
+                    qy = pos[a, 1] - shifts[k, 1]
+                    qz = pos[a, 2] - shifts[k, 2]
+                    i0, i1, j0, j1, k0, k1 = image_cells(qx, qy, qz, mapmin, scell, ncx, ncy, ncz, dim3)
+                    for z in range(k0, k1 + 1):
+                        for y in range(j0, j1 + 1):
+                            base = ncx * (y + ncy * z)
+                            if i0 <= i1:
+                                arp, visc = _bound_range(beginf[base + i0], beginf[base + i1 + 1], qx, qy, qz,
+                                                         vel[a, 0], vel[a, 1], vel[a, 2], rho[a], pos, vel,
+                                                         rho, ptype, mass, cte, arp, visc, dim3, kernel,
+                                                         floating)
             ar[a] = arp
             viscdt[a] = visc
 
-    return fluid_pass, bound_pass
+    if periodic:
+        return fluid_pass, bound_pass
+
+    # Without periodicity: the ordinary signature; the image loops above are compiled out.
+    @njit(cache=True, error_model="numpy")
+    def fluid_plain(npb, npt, pos, vel, rho, press, ptype, mass, cell, beginb, beginf, ncx, ncy, ncz,
+                    cte, ace, ar, viscdt, shiftacc, tau, gradvel):
+        fluid_pass(npb, npt, pos, vel, rho, press, ptype, mass, cell, beginb, beginf, ncx, ncy, ncz, cte,
+                   ace, ar, viscdt, shiftacc, tau, gradvel, np.zeros((1, 3)), np.zeros(3), 1.0)
+
+    @njit(cache=True, error_model="numpy")
+    def bound_plain(npb, pos, vel, rho, ptype, mass, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt):
+        bound_pass(npb, pos, vel, rho, ptype, mass, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt,
+                   np.zeros((1, 3)), np.zeros(3), 1.0)
+
+    return fluid_plain, bound_plain
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

@@ -41,7 +41,8 @@ class DataWriter:
         self.pos_double = bool(int(cfg.p("SavePosDouble")))
         c = case.constants
         common = dict(case_name=case_name, data2d=c.dim == 2, data2d_posy=cfg.posy2d,
-                      map_pos_min=tuple(cfg.mapmin), map_pos_max=tuple(cfg.mapmax), peri_mode=0,
+                      map_pos_min=tuple(cfg.mapmin), map_pos_max=tuple(cfg.mapmax),
+                      peri_mode=cfg.periodic.peri_mode if cfg.periodic is not None else 0,
                       axis_div=0, case_np=case.np, case_nfixed=case.nfixed, case_nmoving=case.nmoving,
                       case_nfloat=case.nfloat, case_nfluid=case.nfluid,
                       case_pos_min=tuple(case_pos_min), case_pos_max=tuple(case_pos_max),

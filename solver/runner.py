@@ -29,19 +29,15 @@ from solver.options import RunOptions
 from solver.output import APP_NAME, DataWriter
 from solver.simulation import Simulation, SimulationAbort
 
-_PERIODIC_KEYS = ("XPeriodicIncY", "XPeriodicIncZ", "YPeriodicIncX", "YPeriodicIncZ", "ZPeriodicIncX",
-                  "ZPeriodicIncY", "XYPeriodic", "XZPeriodic", "YZPeriodic")
-
-
 def _check_supported(params: dict, case, file: str) -> None:
     """Refuse, with one clear line, the features this solver does not implement yet."""
     if int(params["Shifting"]) == 4:
         raise DsphError("advanced shifting (Shifting=4, fulladv) is not supported by pydsph yet "
                         "(use nobound, nofixed or full)", file=file, element='parameter key="Shifting"')
-    for k in _PERIODIC_KEYS:
-        if k in params:
-            raise DsphError("periodic boundaries are not supported by pydsph yet", file=file,
-                            element=f'parameter key="{k}"')
+    periodic = any(k.endswith("Periodic") or "PeriodicInc" in k for k in params)
+    if periodic and case.nfloat:
+        raise DsphError("periodic boundaries with floating bodies are not supported by pydsph yet",
+                        file=file, element="floating")
     if str(params.get("DtFixedFile", "NONE")).upper() != "NONE":
         raise DsphError("DtFixedFile is not supported yet", file=file, element='parameter key="DtFixedFile"')
 
@@ -149,7 +145,8 @@ def run(opts: RunOptions) -> int:
             log(*klines)
     log(f"CaseNp={case.np:,}", f"CaseNbound={case.nb:,}", f"CaseNfixed={case.nfixed:,}",
         f"CaseNmoving={case.nmoving:,}", f"CaseNfloat={case.nfloat:,}", f"CaseNfluid={case.nfluid:,}",
-        'PeriodicActive="None"', *cfg.derived_lines(), 'CellMode="Full"',
+        f'PeriodicActive="{cfg.periodic.label if cfg.periodic is not None else "None"}"',
+        *cfg.derived_lines(), 'CellMode="Full"',
         f"MapCells=({sim.grid.ncx},{sim.grid.ncy},{sim.grid.ncz})  ({sim.grid.ncells:,} cells)",
         f'RunMode="pydsph numba - OpenMP-like prange (Threads:{numba.get_num_threads()})"', "",
         *_summary_lines(case), "", *_floating_lines(floatings, cfg.dim3, cfg.dp))

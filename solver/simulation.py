@@ -19,6 +19,7 @@ from solver.config import RunConfig
 from solver.eos import compute_pressure
 from solver.interaction import C_RHO0, compute_sps_tau, make_passes, pack_constants
 from solver.neighbours import CellGrid, cell_domain
+from solver.periodic import wrap_positions
 from solver.shifting import compute_shift
 from solver.state import ParticleState
 from solver.timestep import TimeStep, max_norm, max_value
@@ -122,7 +123,14 @@ class Simulation:
                                   ddt_value=float(p["DensityDTvalue"]), gz=float(cfg.gravity[2]), b=cfg.b,
                                   rho0=cfg.rho0, gamma=cfg.gamma, massfluid=cfg.massfluid,
                                   massbound=cfg.massbound)
-        self.dom = integ.pack_domain(cfg.mapmin, cfg.mapmax, cfg.movlimit, cfg.posy2d,
+        self.periodic = cfg.periodic
+        # UpdatePos checks OUTPOS on non-periodic axes only: periodic ones are opened here
+        # (±1e300) and wrapped after each update (:func:`wrap`).
+        open_lo, open_hi = np.array(cfg.mapmin, dtype=np.float64), np.array(cfg.mapmax, dtype=np.float64)
+        if self.periodic is not None:
+            open_lo[self.periodic.axes] = -1e300
+            open_hi[self.periodic.axes] = 1e300
+        self.dom = integ.pack_domain(open_lo, open_hi, cfg.movlimit, cfg.posy2d,
                                      (float(p["RhopOutMin"]), float(p["RhopOutMax"])), cfg.rho0)
         self.dtstep = TimeStep(cfg.h, cfg.cs0, cfg.cfl, cfg.dtmin, float(p["DtFixed"]))
         self.dt_all = bool(int(p["DtAllParticles"]))
@@ -141,7 +149,7 @@ class Simulation:
         """Build (or load from the numba cache) the interaction kernels; returns seconds."""
         t0 = _time.perf_counter()
         self.passes = make_passes(self.dim3, self.kernel, self.visco_kind, self.ddt, self.floating,
-                                  self.shifting)
+                                  self.shifting, self.periodic is not None)
         self.divide()
         try:
             self.interact()
@@ -155,6 +163,9 @@ class Simulation:
     def _warm_integrators(self) -> None:
         """Compile (or load) the update kernels by calling them on an empty particle range."""
         st, cfg, g = self.state, self.cfg, self.cfg.gravity
+        if self.periodic is not None:
+            wrap_positions(0, 0, st.pos, st.outcode, self.grid.mapmin, self.grid.mapmax - self.grid.mapmin,
+                           self.periodic.axes, self.periodic.shift_axes)
         if self.shifting:
             compute_shift(0, 0, st.shiftacc, st.vel, 0.0, 0.0, 0.0, 2.0, 0.0, st.shift)
         if self.symplectic:
@@ -208,11 +219,12 @@ class Simulation:
         velmax = max_norm(st.vel, 0 if self.dt_all else npb, npt)
         fluid_pass, bound_pass = self.passes
         g = self.grid
+        per = () if self.periodic is None else (self.periodic.shifts, g.mapmin, g.scell)
         fluid_pass(npb, npt, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, st.cell, g.beginb,
                    g.beginf, g.ncx, g.ncy, g.ncz, cte, st.ace, st.ar, st.viscdt, st.shiftacc, st.tau,
-                   st.gradvel)
+                   st.gradvel, *per)
         bound_pass(npb, st.pos, st.vel, st.rho, st.ptype, st.mass, st.cell, g.beginf, g.ncx, g.ncy,
-                   g.ncz, cte, st.ar, st.viscdt)
+                   g.ncz, cte, st.ar, st.viscdt, *per)
         if self.visco_kind == 2:
             compute_sps_tau(npb, npt, st.gradvel, st.rho, st.ptype, self.sps_smag, self.sps_blin, st.tau)
         acemax = max_norm(st.ace, npb, npt)
@@ -237,6 +249,7 @@ class Simulation:
             integ.symplectic_predictor(self.npb, npt, dt, self.dom, cfg.gravity, st.pos_pre, st.vel_pre,
                                        st.rho_pre, st.ace, st.ar, st.ptype, st.pos, st.vel, st.rho,
                                        st.outcode, self.dim3, self.floating)
+            self.wrap()
             self.run_floatings(dt * 0.5, predictor=True)
             self.divide()
             npt = st.np
@@ -245,6 +258,7 @@ class Simulation:
             integ.symplectic_corrector(self.npb, npt, dt, self.dom, cfg.gravity, st.pos_pre, st.vel_pre,
                                        st.rho_pre, st.ace, st.ar, st.ptype, st.shift, st.pos, st.vel, st.rho,
                                        st.outcode, self.dim3, self.floating, self.shifting != 0)
+            self.wrap()
             self.run_floatings(dt, predictor=False)
             self.dtpre = min(dt_p, dt_c)
         else:
@@ -260,6 +274,7 @@ class Simulation:
             integ.verlet_fluid(self.npb, npt, dt, dtmul, self.dom, cfg.gravity, st.pos, st.vel, st.rho,
                                vel_base, rho_base, st.ace, st.ar, st.ptype, st.shift, st.outcode, st.vel_new,
                                st.rho_new, self.dim3, self.floating, self.shifting != 0)
+            self.wrap()
             integ.update_bound_density(self.npb, dtmul, rho_base, st.ar, np.float32(cfg.rho0), st.vel_new,
                                        st.rho_new)
             # Rotate: state n becomes n-1, the new state becomes current.
@@ -273,6 +288,14 @@ class Simulation:
         self.nstep += 1
         self.dt_stats.append(dt)
         return dt
+
+    def wrap(self) -> None:
+        """Bring fluid positions that left through a periodic side back in (§6, UpdatePos)."""
+        if self.periodic is None:
+            return
+        st, g = self.state, self.grid
+        wrap_positions(self.npb, st.np, st.pos, st.outcode, g.mapmin, g.mapmax - g.mapmin,
+                       self.periodic.axes, self.periodic.shift_axes)
 
     def run_shifting(self, dt: float) -> None:
         """Shifting displacements of this update (§8), from the last interaction's sums."""
