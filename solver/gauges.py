@@ -36,7 +36,8 @@ from numba import njit, prange
 from dsph.atomic import write_text
 from dsph.errors import DsphError
 from dsph.kernels import KernelConstants, wendland_fac, wendland_wab
-from solver.interaction import C_ETA2, C_VISCOB
+from solver.eos import compute_pressure
+from solver.interaction import C_ETA2, C_RHO0, C_VISCOB
 from solver.viscosity import artificial_coef
 
 TYPE_FLUID = 3
@@ -333,6 +334,9 @@ class GaugeSystem:
         # Artificial viscosity enters the gauge only with ViscoTreatment=1 (laminar: pressure only).
         alpha = sim.cte[C_VISCOB] if sim.visco_kind == 1 else np.float32(0.0)
         out = np.zeros((len(sel), 3), dtype=np.float32)
+        # press is a work array of the last interaction, left in the particle order before the
+        # division that ended the step: recompute it for the current order and densities.
+        compute_pressure(st.rho, n, sim.cte[C_RHO0], np.float32(cfg.b), np.float32(cfg.gamma), st.press)
         boundary_force(sel, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, np.float32(cfg.massbound),
                        grid.beginf, grid.mapmin, grid.scell, grid.ncx, grid.ncy, grid.ncz, h, self.kc.bwenh,
                        sim.cte[C_ETA2], np.float32(cfg.cs0), alpha, cfg.dim3, out)
