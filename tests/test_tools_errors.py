@@ -17,7 +17,7 @@ PTS = FIXTURES / "tools" / "cylinder_entry_2d" / "pts.txt"
 PROGS = {partvtk: "partvtk", measuretool: "measuretool", computeforces: "computeforces"}
 
 
-def _fails(capsys, main, argv, expect: str) -> str:
+def _check(capsys, main, argv, expect: str) -> str:
     """``main(argv)`` exits 1 with exactly one stderr line naming the program and ``expect``."""
     assert main([str(a) for a in argv]) == 1
     err = capsys.readouterr().err
@@ -48,7 +48,7 @@ def _copy_data(tmp_path, src=DATA):
     (["-savecsv"], "expected a file or folder name"),
 ])
 def test_partvtk_bad_options(tmp_path, capsys, extra, expect):
-    _fails(capsys, partvtk, ["-dirdata", DATA] + [a.format(o=tmp_path / "o") for a in extra], expect)
+    _check(capsys, partvtk, ["-dirdata", DATA] + [a.format(o=tmp_path / "o") for a in extra], expect)
     assert not (tmp_path / "o").exists()
 
 
@@ -63,7 +63,7 @@ def test_partvtk_bad_options(tmp_path, capsys, extra, expect):
     (["-threads:x"], "expected an integer"),
 ])
 def test_measuretool_bad_options(tmp_path, capsys, extra, expect):
-    _fails(capsys, measuretool, ["-dirdata", DATA, "-points", PTS, *extra, "-savecsv", tmp_path / "o" / "M"],
+    _check(capsys, measuretool, ["-dirdata", DATA, "-points", PTS, *extra, "-savecsv", tmp_path / "o" / "M"],
            expect)
     assert not list(tmp_path.rglob("*.csv"))
 
@@ -79,29 +79,29 @@ def test_measuretool_bad_options(tmp_path, capsys, extra, expect):
     (FALL, ["-onlymk:10,60"], "mixes floating particles"),
 ])
 def test_computeforces_bad_options(tmp_path, capsys, data, extra, expect):
-    _fails(capsys, computeforces, ["-dirdata", data, *extra, "-savecsv", tmp_path / "o" / "F"], expect)
+    _check(capsys, computeforces, ["-dirdata", data, *extra, "-savecsv", tmp_path / "o" / "F"], expect)
     assert not list(tmp_path.rglob("*.csv"))
 
 
 @pytest.mark.parametrize("main,extra", [(partvtk, ["-savevtk"]), (measuretool, ["-points", PTS, "-savecsv"]),
                                         (computeforces, ["-onlymk:20", "-savecsv"])])
 def test_missing_folder_and_folder_without_parts(tmp_path, capsys, main, extra):
-    _fails(capsys, main, ["-dirdata", tmp_path / "nope", *extra, tmp_path / "A"], "data folder not found")
+    _check(capsys, main, ["-dirdata", tmp_path / "nope", *extra, tmp_path / "A"], "data folder not found")
     (tmp_path / "empty").mkdir()
-    _fails(capsys, main, ["-dirdata", tmp_path / "empty", *extra, tmp_path / "A"], "no Part_NNNN.bi4 files")
+    _check(capsys, main, ["-dirdata", tmp_path / "empty", *extra, tmp_path / "A"], "no Part_NNNN.bi4 files")
     assert not list(tmp_path.rglob("A*"))
 
 
 def test_measuretool_missing_points(tmp_path, capsys):
-    _fails(capsys, measuretool, ["-dirdata", DATA, "-savecsv", tmp_path / "M"], "no measuring points")
-    _fails(capsys, measuretool, ["-dirdata", DATA, "-points", tmp_path / "none.txt",
+    _check(capsys, measuretool, ["-dirdata", DATA, "-savecsv", tmp_path / "M"], "no measuring points")
+    _check(capsys, measuretool, ["-dirdata", DATA, "-points", tmp_path / "none.txt",
                                  "-savecsv", tmp_path / "M"], "No such file")
 
 
 def test_points_file_syntax_error_gives_its_line(tmp_path, capsys):
     bad = tmp_path / "pts.txt"
     bad.write_text("POINTS\n0.3 0 0.15\n0.5 0\n")
-    _fails(capsys, measuretool, ["-dirdata", DATA, "-points", bad, "-savecsv", tmp_path / "M"],
+    _check(capsys, measuretool, ["-dirdata", DATA, "-points", bad, "-savecsv", tmp_path / "M"],
            f"{bad}:3: POINTS:")
 
 
@@ -113,7 +113,7 @@ def test_truncated_part_leaves_no_csv(tmp_path, capsys, main, extra, cut):
     data = _copy_data(tmp_path)
     bad = data / "Part_0003.bi4"
     bad.write_bytes(bad.read_bytes()[:cut])
-    _fails(capsys, main, ["-dirdata", data, *extra, tmp_path / "o" / "M"], "Part_0003.bi4")
+    _check(capsys, main, ["-dirdata", data, *extra, tmp_path / "o" / "M"], "Part_0003.bi4")
     assert not list(tmp_path.rglob("*.csv"))
 
 
@@ -122,7 +122,7 @@ def test_partvtk_truncated_part_stops_there(tmp_path, capsys):
     data = _copy_data(tmp_path)
     bad = data / "Part_0002.bi4"
     bad.write_bytes(bad.read_bytes()[:50000])
-    assert "truncated" in _fails(capsys, partvtk, ["-dirdata", data, "-savecsv", tmp_path / "o" / "B"],
+    assert "truncated" in _check(capsys, partvtk, ["-dirdata", data, "-savecsv", tmp_path / "o" / "B"],
                                  "Part_0002.bi4")
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["B_0000.csv", "B_0001.csv"]
 
@@ -133,13 +133,13 @@ def test_partvtk_corrupt_part_header(tmp_path, capsys):
     raw = bytearray(bad.read_bytes())
     raw[0:9] = b"#NotJBD  "
     bad.write_bytes(bytes(raw))
-    _fails(capsys, partvtk, ["-dirdata", data, "-savevtk", tmp_path / "o" / "A"], "Part_0000.bi4")
+    _check(capsys, partvtk, ["-dirdata", data, "-savevtk", tmp_path / "o" / "A"], "Part_0000.bi4")
     assert not list((tmp_path / "o").glob("*.vtk"))
 
 
 def test_bad_gauge_csv(tmp_path, capsys):
     g = tmp_path / "g.csv"
     g.write_text("t;f\n0;1\n")
-    _fails(capsys, computeforces, ["-gaugecsv", g, "-cs:1000:5:0.1", "-contact:0",
+    _check(capsys, computeforces, ["-gaugecsv", g, "-cs:1000:5:0.1", "-contact:0",
                                    "-savecsv", tmp_path / "C"], f"{g}:1: expected the force-gauge columns")
-    _fails(capsys, computeforces, ["-gaugecsv", g, "-savecsv", tmp_path / "C"], "needs -cs")
+    _check(capsys, computeforces, ["-gaugecsv", g, "-savecsv", tmp_path / "C"], "needs -cs")

@@ -83,7 +83,7 @@ def pairs(i: int, ptype):
     return [j for j in range(len(POS)) if j != i and (ptype[i] == FLUID or ptype[j] == FLUID)]
 
 
-def close(got, want, terms) -> None:
+def assert_close(got, want, terms) -> None:
     """got == want to rtol 2e-5 of the largest single pair contribution in ``terms``."""
     scale = max(np.max(np.abs(t)) for t in terms) if terms else 1.0
     np.testing.assert_allclose(got, want, rtol=0, atol=2e-5 * scale)
@@ -106,7 +106,7 @@ def test_pressure_gradient(ptype):
             continue
         terms = [-(MF if ptype[j] == FLUID else MB) * (p[i] + p[j]) / (rho[i] * rho[j])
                  * wendland_grad(POS[i], POS[j]) for j in pairs(i, ptype)]
-        close(ace[i], np.sum(terms, axis=0), terms)
+        assert_close(ace[i], np.sum(terms, axis=0), terms)
     np.testing.assert_array_equal(ar, 0.0)                  # no relative velocity, no DDT
 
 
@@ -128,7 +128,7 @@ def test_artificial_viscosity_and_viscous_dt(vbf):
                 a = alpha * (vbf if MIXED[j] == FIXED else 1.0)
                 pi = -a * CS0 * (H * dot / (rab @ rab + ETA2)) / RHO0
                 terms.append(-(MF if MIXED[j] == FLUID else MB) * pi * wendland_grad(POS[i], POS[j]))
-        close(ace[i], np.sum(terms, axis=0) if terms else np.zeros(3), terms or [np.ones(1)])
+        assert_close(ace[i], np.sum(terms, axis=0) if terms else np.zeros(3), terms or [np.ones(1)])
         assert viscdt[i] == pytest.approx(vmax, rel=1e-5, abs=1e-9)
     # the boundary particle's viscdt from its fluid neighbours (bound pass)
     want = max(0.0, *[((vel[2] - vel[j]) @ (POS[2] - POS[j])) / ((POS[2] - POS[j]) @ (POS[2] - POS[j]) + ETA2)
@@ -144,7 +144,7 @@ def test_continuity_fluid_and_boundary():
     for i in range(3):
         terms = [rho[i] * (MF if MIXED[j] == FLUID else MB) / rho[j] * ((vel[i] - vel[j])
                  @ wendland_grad(POS[i], POS[j])) for j in pairs(i, MIXED)]
-        close(ar[i], sum(terms), [np.array(terms)])
+        assert_close(ar[i], sum(terms), [np.array(terms)])
 
 
 def ddt_term(mode: int, i: int, j: int, rho, delta: float = 0.1) -> float:
@@ -165,7 +165,7 @@ def test_density_diffusion_fluid_only(mode):
     _, ar, _ = run_passes(ALLFLUID, rho, np.zeros((3, 3)), ddt=mode)
     for i in range(3):
         terms = [ddt_term(mode, i, j, rho) for j in pairs(i, ALLFLUID)]
-        close(ar[i], sum(terms), [np.array(terms)])
+        assert_close(ar[i], sum(terms), [np.array(terms)])
 
 
 @pytest.mark.parametrize("mode", [1, 2, 3])
@@ -181,7 +181,7 @@ def test_density_diffusion_next_to_dbc_boundary(mode):
                 @ wendland_grad(POS[i], POS[j])) for j in pairs(i, MIXED)]
         diff = [ddt_term(mode, i, j, rho) for j in pairs(i, MIXED) if MIXED[j] == FLUID] \
             if (MIXED[i] == FLUID and mode == 3) else []
-        close(ar[i], sum(cont) + sum(diff), [np.array(cont + diff)])
+        assert_close(ar[i], sum(cont) + sum(diff), [np.array(cont + diff)])
 
 
 # -- one whole Symplectic step (§3.3) on the three particles, through gencase and the CLI ----------
