@@ -12,7 +12,6 @@ the geometric contact; references: Campbell & Weynberg (1980), Miao (1989), pi a
 """
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -20,6 +19,7 @@ import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from common import analysis, plots  # noqa: E402
+from common.postcli import post_parser  # noqa: E402
 from dsph.errors import cli_entry  # noqa: E402
 
 NOTES = [f"C_S = F_z/(rho v^2 r) from the in-run force gauge; peak over {analysis.CS_PEAK_WINDOW[0]:g}"
@@ -29,26 +29,13 @@ NOTES = [f"C_S = F_z/(rho v^2 r) from the in-run force gauge; peak over {analysi
 
 
 def _load(outs: list[str], keys: tuple[str, ...]) -> tuple[list, list[dict]]:
-    runs, rows = [], []
-    for out in outs:
-        df, p = analysis.cylinder_cs(out)
-        runs.append((df, p, analysis.label(p, keys)))
-        rows.append(analysis.cylinder_summary(df, p))
-    return runs, rows
+    return analysis.load_runs(outs, analysis.cylinder_cs, analysis.cylinder_summary, keys)
 
 
 @cli_entry("post.py")
 def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="post.py", description=__doc__.splitlines()[0])
-    sub = ap.add_subparsers(dest="cmd", required=True)
-    sub.add_parser("run").add_argument("out")
-    fr = sub.add_parser("froude")
-    fr.add_argument("-o", "--prefix", required=True)
-    fr.add_argument("outs", nargs="+")
-    cmp_ = sub.add_parser("compare")
-    cmp_.add_argument("--vary", required=True, choices=["domain", "dp", "coefH", "coefSound"])
-    cmp_.add_argument("-o", "--prefix", required=True)
-    cmp_.add_argument("outs", nargs="+")
+    ap, subs = post_parser(__doc__, ["froude", "compare"])
+    subs["compare"].add_argument("--vary", required=True, choices=["domain", "dp", "coefH", "coefSound"])
     a = ap.parse_args(argv)
 
     if a.cmd == "run":

@@ -10,12 +10,12 @@ of the undisturbed free fall (lowest point at the still-water level); references
 """
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from common import analysis, plots  # noqa: E402
+from common.postcli import post_parser  # noqa: E402
 from dsph.errors import cli_entry  # noqa: E402
 
 NOTES = ["penetration = (z_c(t0) - z_c)/D of the FloatingInfo centre; t0 = sqrt(2 (drop - r)/g), contact of"
@@ -26,20 +26,11 @@ NOTES = ["penetration = (z_c(t0) - z_c)/D of the FloatingInfo centre; t0 = sqrt(
 
 @cli_entry("post.py")
 def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="post.py", description=__doc__.splitlines()[0])
-    sub = ap.add_subparsers(dest="cmd", required=True)
-    sub.add_parser("run").add_argument("out")
-    st = sub.add_parser("study")
-    st.add_argument("-o", "--prefix", required=True)
-    st.add_argument("outs", nargs="+")
+    ap, _ = post_parser(__doc__, ["study"])
     a = ap.parse_args(argv)
 
     outs = [a.out] if a.cmd == "run" else a.outs
-    runs, rows = [], []
-    for out in outs:
-        df, p = analysis.fall_penetration(out)
-        runs.append((df, p, analysis.label(p, ("rhoBody", "dp"))))
-        rows.append(analysis.fall_summary(df, p))
+    runs, rows = analysis.load_runs(outs, analysis.fall_penetration, analysis.fall_summary, ("rhoBody", "dp"))
     if a.cmd == "run":
         print(plots.penetration(runs, Path(a.out) / "penetration.png"))
         print(plots.save_table(rows, Path(a.out) / "fall_summary.csv", NOTES))

@@ -9,7 +9,6 @@ geometric contact; theory: von Karman (pi) and Wagner (pi^3/4).
 """
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -17,6 +16,7 @@ import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from common import analysis, plots  # noqa: E402
+from common.postcli import post_parser  # noqa: E402
 from dsph.errors import cli_entry  # noqa: E402
 
 NOTES = [f"C_w = F tan^2(beta)/(rho V^3 t), t from contact; mean/min/max of the raw gauge values over"
@@ -26,20 +26,11 @@ NOTES = [f"C_w = F tan^2(beta)/(rho V^3 t), t from contact; mean/min/max of the 
 
 @cli_entry("post.py")
 def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="post.py", description=__doc__.splitlines()[0])
-    sub = ap.add_subparsers(dest="cmd", required=True)
-    sub.add_parser("run").add_argument("out")
-    dr = sub.add_parser("deadrise")
-    dr.add_argument("-o", "--prefix", required=True)
-    dr.add_argument("outs", nargs="+")
+    ap, _ = post_parser(__doc__, ["deadrise"])
     a = ap.parse_args(argv)
 
     outs = [a.out] if a.cmd == "run" else a.outs
-    runs, rows = [], []
-    for out in outs:
-        df, p = analysis.wedge_cw(out)
-        runs.append((df, p, analysis.label(p, ("deadrise", "dp"))))
-        rows.append(analysis.wedge_summary(df, p))
+    runs, rows = analysis.load_runs(outs, analysis.wedge_cw, analysis.wedge_summary, ("deadrise", "dp"))
     order = sorted(range(len(rows)), key=lambda k: rows[k]["deadrise_deg"])
     runs = [runs[k] for k in order]
     rows = [rows[k] for k in order]

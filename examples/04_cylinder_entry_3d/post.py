@@ -9,12 +9,12 @@ force), from the in-run force gauge; references as in 01_cylinder_entry_2d.
 """
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from common import analysis, plots  # noqa: E402
+from common.postcli import post_parser  # noqa: E402
 from dsph.errors import cli_entry  # noqa: E402
 
 NOTES = ["C_S = F_z/(rho v^2 r L) per unit length of the cylinder; peak over "
@@ -24,12 +24,7 @@ NOTES = ["C_S = F_z/(rho v^2 r L) per unit length of the cylinder; peak over "
 
 @cli_entry("post.py")
 def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="post.py", description=__doc__.splitlines()[0])
-    sub = ap.add_subparsers(dest="cmd", required=True)
-    sub.add_parser("run").add_argument("out")
-    cp = sub.add_parser("compare")
-    cp.add_argument("-o", "--prefix", required=True)
-    cp.add_argument("outs", nargs="+")
+    ap, _ = post_parser(__doc__, ["compare"])
     a = ap.parse_args(argv)
 
     outs = [a.out] if a.cmd == "run" else a.outs

@@ -209,3 +209,17 @@ def dam_column(run: str | Path, gauge: str = "Swl_x02") -> pd.DataFrame:
         mt = casedata.read_measuretool(mt_file)
         cols.append(pd.DataFrame({"time_mt": mt["Time"], "h_measuretool": mt["Elevation_0"]}))
     return pd.concat(cols, axis=1) if cols else pd.DataFrame()
+
+
+def load_runs(outs: list[str], curve, summary, keys: tuple[str, ...]) -> tuple[list, list[dict]]:
+    """``(curve, params, legend)`` and the summary row of every run folder in ``outs``.
+
+    ``curve(out) -> (df, params)`` reads one run (e.g. :func:`cylinder_cs`), ``summary(df, params)``
+    gives its table row, ``keys`` the parameters named in the legend (:func:`label`).
+    """
+    runs, rows = [], []
+    for out in outs:
+        df, p = curve(out)
+        runs.append((df, p, label(p, keys)))
+        rows.append(summary(df, p))
+    return runs, rows

@@ -1,0 +1,20 @@
+"""The command line every case's post.py shares: ``run OUT`` and study commands ``-o PREFIX OUT...``."""
+from __future__ import annotations
+
+import argparse
+
+
+def post_parser(doc: str, studies: list[str]) -> tuple[argparse.ArgumentParser, dict]:
+    """Parser with ``run OUT`` and one ``NAME -o PREFIX OUT...`` sub-command per study name.
+
+    Returns the parser and the study sub-parsers by name (to add study-specific options).
+    """
+    ap = argparse.ArgumentParser(prog="post.py", description=doc.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    sub.add_parser("run").add_argument("out")
+    subs = {}
+    for name in studies:
+        sp = subs[name] = sub.add_parser(name)
+        sp.add_argument("-o", "--prefix", required=True)
+        sp.add_argument("outs", nargs="+")
+    return ap, subs
