@@ -5,7 +5,10 @@ Example::
     partvtk -dirdata Case_out/data -savevtk out/PartFluid -onlytype:-all,+fluid
 
 Filters (``-only*``) and ``-vars`` apply to the output option before them, as in PartVTK
-(a filter before any output is refused with PartVTK's message).
+(a filter before any output is refused with PartVTK's message). ``-continue[:0|1]`` makes only
+the per-part files that do not exist yet (a part none of whose outputs is missing is not read,
+unless an output over all parts needs it: -savestatscsv, the statistics of -savecsv, the .pvd
+of -savevtp).
 """
 from __future__ import annotations
 
@@ -30,7 +33,7 @@ _OUTPUTS = {"savevtk": ".vtk", "savevtp": ".vtp", "savecsv": ".csv", "saveascii"
             "savestatscsv": None}
 
 USAGE = """usage: partvtk -dirdata <dir> | -filedata <file.bi4> [-first:n] [-last:n] [-files:list]
-               [-threads:n] [-csvsep:0|1] [-createdirs:0|1]
+               [-threads:n] [-csvsep:0|1] [-createdirs:0|1] [-continue:0|1]
                -savevtk|-savevtp|-savecsv|-saveascii|-savestatscsv <base>
                    [-onlytype:list] [-onlymk:list] [-onlyid:list] [-onlypos:x0:y0:z0:x1:y1:z1]
                    [-onlyvel:vmin:vmax] [-vars:list] ...
@@ -58,6 +61,7 @@ class Config:
     source: DataSource = field(default_factory=DataSource)
     outputs: list[Output] = field(default_factory=list)
     common: CommonOptions = field(default_factory=CommonOptions)
+    keep_existing: bool = False  # -continue: per-part files already there are not written again
 
 
 def _base(path: str) -> Path:
@@ -77,6 +81,8 @@ def parse_args(argv: list[str]) -> Config:
                 print("WARNING: -filexml is used only when the data folder has no Part_Head.ibi4")
         elif cfg.common.parse(opt):
             continue
+        elif opt.name == "continue":
+            cfg.keep_existing = opt.flag()
         elif opt.name in _OUTPUTS:
             cfg.outputs.append(Output(opt.name, _base(reader.path(opt))))
         elif opt.name.startswith("only") or opt.name == "vars":
@@ -109,14 +115,29 @@ def _check(cfg: Config) -> None:
         out.filter.check_mks(mk_types)
 
 
+def _to_write(cfg: Config, out: Output, cpart: int) -> bool:
+    """Whether the per-part file of ``out`` for part ``cpart`` is to be written (-continue)."""
+    return _OUTPUTS[out.kind] is not None and not (cfg.keep_existing and out.file(cpart).exists())
+
+
+def _needs_every_part(out: Output) -> bool:
+    """Whether ``out`` also writes one file over all parts (statistics CSV, .pvd series)."""
+    return out.stats is not None or out.kind == "savevtp"
+
+
 def _write_part(cfg: Config, part: PartData, ptype: np.ndarray, mk: np.ndarray | None) -> None:
-    """Write every output of one part."""
+    """Write every output of one part (with -continue, only the files not there yet)."""
     for out in cfg.outputs:
+        if not _to_write(cfg, out, part.cpart) and not _needs_every_part(out):
+            continue
         keep = out.filter.mask(part.idp, ptype, mk, part.pos, part.vel)
         cols = particle_columns(part, ptype, mk, keep, out.vars)
         # Real PartVTK files hold float positions (POINTS n float), also for double Part data.
         pos = part.pos[keep].astype(np.float32)
-        if out.kind in ("savevtk", "savevtp"):
+        if not _to_write(cfg, out, part.cpart):
+            if out.kind == "savevtp":  # kept from the earlier run (-continue), still in the series
+                out.pvd.append((part.time, out.file(part.cpart).name))
+        elif out.kind in ("savevtk", "savevtp"):
             arrays = {VARIABLES[k].label: v for k, v in cols.items()}
             poly = vtkio.points_polydata(pos, arrays, scalars="Idp")
             path = out.file(part.cpart)
@@ -149,6 +170,8 @@ def run(cfg: Config) -> None:
             vtkio.write_legacy(out.base.with_name(out.base.name + "_OnlyPos.vtk"),
                                 vtkio.box_polydata(out.filter.posmin, out.filter.posmax))
     for cpart, path in parts:
+        if not any(_to_write(cfg, out, cpart) or _needs_every_part(out) for out in cfg.outputs):
+            continue  # -continue: every file of this part exists
         print(f"LoadData> {path}")
         part = read_part(path, blocks)
         ptype = part.ptype
