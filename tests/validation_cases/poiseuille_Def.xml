@@ -1,9 +1,15 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- Start-up plane Poiseuille flow (Morris, Fox & Zhu 1997): plates at z = 0 and z = L = 1e-3 m,
      periodic in x (channel 10 dp long), laminar viscosity nu = 1e-6 m^2/s, body force F = 2e-4 m/s^2
-     given as gravity along x.  The lattice is shifted by dp/2 (pointref) so that the DBC plates'
-     first layers sit dp/2 outside the walls and the 20 fluid rows fill 0 < z < L.
-     cs0 = 0.05 m/s fixed (2000 u_max): dt = 0.2 h/cs0 stays below the viscous limit h^2/(8 nu). -->
+     given as gravity along x.
+     The plates are drawn the way a DualSPHysics tank is drawn: the first DBC layer lies ON each wall
+     (z = 0 and z = L, lattice anchored at z = 0 by pointref) with two more layers outside, and the
+     fluid fills the nodes between them (L/dp - 1 rows).  DBC boundary particles are zero-velocity
+     points, so the no-slip wall sits at the boundary particles (Crespo et al. 2007); putting the
+     first layer dp/2 outside the walls instead gives a channel wider by about 1.3 dp
+     (tests/test_validation_periodic.py).  All positions are in Dp so that gencase -dp refines it.
+     cs0 = 0.05 m/s fixed (2000 u_max, Mach 5e-4): dt = 0.2 h/cs0 stays below the viscous limit
+     0.125 h^2/nu down to dp = 2.5e-5. -->
 <case>
     <casedef>
         <constantsdef>
@@ -21,7 +27,7 @@
         <mkconfig boundcount="240" fluidcount="9" />
         <geometry>
             <definition dp="5e-5" units_comment="m">
-                <pointref x="0" y="0" z="2.5e-5" />
+                <pointref x="0" y="0" z="0" />
                 <pointmin x="-1e-4" y="0" z="-2e-4" />
                 <pointmax x="6e-4" y="0" z="1.2e-3" />
             </definition>
@@ -31,19 +37,19 @@
                     <setmkfluid mk="0" />
                     <drawbox>
                         <boxfill>solid</boxfill>
-                        <point x="0" y="-1e-4" z="2.5e-5" />
-                        <size x="4.5e-4" y="2e-4" z="9.5e-4" />
+                        <point x="0" y="-1e-4" z="0" />
+                        <size x="#9.2*Dp" y="2e-4" z="1e-3" />
                     </drawbox>
                     <setmkbound mk="0" />
                     <drawbox>
                         <boxfill>solid</boxfill>
-                        <point x="0" y="-1e-4" z="-1.25e-4" />
-                        <size x="4.5e-4" y="2e-4" z="1e-4" />
+                        <point x="0" y="-1e-4" z="#-2*Dp" />
+                        <size x="#9.2*Dp" y="2e-4" z="#2*Dp" />
                     </drawbox>
                     <drawbox>
                         <boxfill>solid</boxfill>
-                        <point x="0" y="-1e-4" z="1.025e-3" />
-                        <size x="4.5e-4" y="2e-4" z="1e-4" />
+                        <point x="0" y="-1e-4" z="1e-3" />
+                        <size x="#9.2*Dp" y="2e-4" z="#2*Dp" />
                     </drawbox>
                 </mainlist>
             </commands>
