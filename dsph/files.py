@@ -12,10 +12,10 @@ Readers and writers, per file (``data/`` = the solver's output folder):
 * ``data/PartInfo.ibi4``: :func:`read_part_info`, :func:`write_part_info`, :func:`append_part_info`
 * ``data/Part_Head.ibi4``: :func:`read_part_head`, :func:`write_part_head`
 * ``data/PartFloatInfo.ibi4`` and ``PartFloatInfo2.ibi4``: :func:`read_float_info`,
-  :func:`write_float_info`, :func:`append_float_info`
+  :func:`write_float_info`, :func:`append_float_info`, :func:`append_float_info_records`
 * ``data/PartOut_NNN.obi4``: :func:`read_part_out`, :func:`write_part_out`, :func:`append_part_out`
 * ``data/PartMotionRef.ibi4`` (and ``PartMotionRef2``): :func:`read_motion_ref`,
-  :func:`write_motion_ref`, :func:`append_motion_ref`
+  :func:`write_motion_ref`, :func:`append_motion_ref`, :func:`append_motion_ref_records`
 
 Appenders create a missing list file with the given head item first, as the solver does at its
 first output part.
@@ -628,25 +628,61 @@ class FloatInfoPart:
     fpt_force: np.ndarray | None = _a("FptForce", TYPE_FLOAT3, optional=True)
 
 
-def _float_parts(item: Item) -> list[FloatInfoPart]:
-    """Records of one appended item; a buffered item (value ``Count``) holds Count time-major
-    records with arrays ``TimeStep``/``Step`` (spec §2.5); without ``Count`` it is one record."""
+def _buffered_parts(cls: type, item: Item) -> list:
+    """Records of one appended item of a floating / motion-reference list file.
+
+    A buffered item (value ``Count``, spec §2.5; DualSPHysics writes its extra-output files
+    ``PartFloatInfo2.ibi4`` / ``PartMotionRef2.ibi4`` so) holds Count time-major records: arrays
+    ``TimeStep``/``Step`` and every other array Count times longer; without ``Count`` it is one
+    record (``cls`` with values Cpart, TimeStep, Step).
+    """
     count = item.get("Count", TYPE_UINT, default=None)
     if count is None:
-        return [_from_item(FloatInfoPart, item)]
+        return [_from_item(cls, item)]
     cpart = item.get("Cpart", TYPE_UINT)
     times = item.array("TimeStep", TYPE_DOUBLE)
     steps = item.array("Step", TYPE_UINT)
     out = []
     for k in range(count):
         kw = {}
-        for f in fields(FloatInfoPart):
+        for f in fields(cls):
             kind, name, code = f.metadata["bi4"]
             if kind == "a" and item.has_array(name):
                 data = item.array(name, code)
                 kw[f.name] = np.split(data, count)[k]
-        out.append(FloatInfoPart(cpart=cpart, time=float(times[k]), step=int(steps[k]), **kw))
+        out.append(cls(cpart=cpart, time=float(times[k]), step=int(steps[k]), **kw))
     return out
+
+
+def _buffered_item(parts: Sequence[Any]) -> Item:
+    """The item DualSPHysics appends for records of one PART number (``JPartFloatInfoBi4Save`` /
+    ``JPartMotRefBi4Save::SaveStoredData``): one record is a plain ``PART_%04u`` item; several are
+    the buffered variant (values ``Cpart``, ``Count``; arrays ``TimeStep``, ``Step``, then the
+    record arrays concatenated time-major)."""
+    if not parts:
+        raise ValueError("no records to append")
+    cpart = parts[0].cpart
+    if any(p.cpart != cpart for p in parts):
+        raise ValueError("the records of one buffered item must share their Cpart")
+    item = Item(_part_name(cpart), hide=True)
+    if len(parts) == 1:
+        return _into_item(parts[0], item)
+    item.set("Cpart", TYPE_UINT, cpart)
+    item.set("Count", TYPE_UINT, len(parts))
+    item.set_array("TimeStep", TYPE_DOUBLE, np.array([p.time for p in parts], dtype=np.float64))
+    item.set_array("Step", TYPE_UINT, np.array([p.step for p in parts], dtype=np.uint32))
+    for f in fields(parts[0]):
+        kind, name, code = f.metadata["bi4"]
+        values = [getattr(p, f.name) for p in parts]
+        if kind != "a" or values[0] is None:
+            continue
+        item.set_array(name, code, np.concatenate([np.asarray(v) for v in values]))
+    return item
+
+
+def _float_parts(item: Item) -> list[FloatInfoPart]:
+    """Records of one appended PartFloatInfo item (plain or buffered, :func:`_buffered_parts`)."""
+    return _buffered_parts(FloatInfoPart, item)
 
 
 @dataclass
@@ -682,6 +718,13 @@ def append_float_info(path: str | Path, head: FloatInfoHead, part: FloatInfoPart
     """Append one record to a PartFloatInfo file; create it with ``head`` when missing."""
     _append(path, CODE_FLOAT_INFO, _into_item(head, Item(CODE_FLOAT_INFO)),
             _into_item(part, Item(_part_name(part.cpart), hide=True)))
+
+
+def append_float_info_records(path: str | Path, head: FloatInfoHead, parts: Sequence[FloatInfoPart]) -> None:
+    """Append the buffered records of one PART number as one item (plain when there is one);
+    create the file with ``head`` when missing.  DualSPHysics writes ``PartFloatInfo2.ibi4`` so,
+    and its loader wants the items' Cpart to grow by one."""
+    _append(path, CODE_FLOAT_INFO, _into_item(head, Item(CODE_FLOAT_INFO)), _buffered_item(parts))
 
 
 # -- PartOut_NNN.obi4 ---------------------------------------------------------------------------
@@ -810,9 +853,10 @@ class MotionRef:
 
 
 def read_motion_ref(path: str | Path) -> MotionRef:
-    """Read ``data/PartMotionRef.ibi4``."""
+    """Read ``data/PartMotionRef.ibi4`` (or PartMotionRef2.ibi4, whose items may be buffered)."""
     head, parts = _read_list(path, CODE_MOTION_REF)
-    return MotionRef(_from_item(MotionRefHead, head), [_from_item(MotionRefPart, p) for p in parts])
+    return MotionRef(_from_item(MotionRefHead, head),
+                     [r for p in parts for r in _buffered_parts(MotionRefPart, p)])
 
 
 def write_motion_ref(path: str | Path, ref: MotionRef) -> None:
@@ -825,3 +869,9 @@ def append_motion_ref(path: str | Path, head: MotionRefHead, part: MotionRefPart
     """Append one part to PartMotionRef.ibi4; create it with ``head`` when missing."""
     _append(path, CODE_MOTION_REF, _into_item(head, Item(CODE_MOTION_REF)),
             _into_item(part, Item(_part_name(part.cpart), hide=True)))
+
+
+def append_motion_ref_records(path: str | Path, head: MotionRefHead, parts: Sequence[MotionRefPart]) -> None:
+    """Append the buffered records of one PART number as one item (``PartMotionRef2.ibi4``, as
+    :func:`append_float_info_records`); create the file with ``head`` when missing."""
+    _append(path, CODE_MOTION_REF, _into_item(head, Item(CODE_MOTION_REF)), _buffered_item(parts))

@@ -28,7 +28,7 @@ angles theta, initial world-frame inertia I0), one update with step tau:
 
 While ``t < FtPause`` nothing is updated; at output steps the forces are still summed.
 
-How the solver's main loop uses it (``fs = FloatingSystem.from_case(case)``):
+How the solver's main loop uses it (``fs = FloatingSystem.from_case(case, params)``):
 
 * ``ridp``: int array, one entry per floating particle in id order,
   ``ridp[id - fs.first_id] = index of that particle in the solver's arrays`` (rebuilt after every
@@ -45,7 +45,9 @@ How the solver's main loop uses it (``fs = FloatingSystem.from_case(case)``):
   still summed for the output).  Every Verlet/corrector call keeps its body data, so at any
   PART (also a last one forced by ``-nsteps``) ``fs.float_info_part(cpart[, step])`` and
   ``fs.float_info_head(timeout, mkboundfirst)`` give the PartFloatInfo records
-  (``dsph.files.append_float_info``).
+  (``dsph.files.append_float_info``).  The extra output (``-toutx``, PartFloatInfo2.ibi4) takes
+  the same record after the step that reaches each extra output time: the solver passes
+  ``save_step`` there too (``Simulation.tnext`` = the nearer of the two output times).
 * The solver checks the new floating positions for the domain (OUTPOS aborts, spec §6).
 """
 from __future__ import annotations
@@ -347,8 +349,12 @@ class FloatingSystem:
 
     # -- construction ------------------------------------------------------------------------
     @classmethod
-    def from_case(cls, case) -> "FloatingSystem":
-        """From a :class:`dsph.casexml.CaseXml`: its floating blocks, gravity, data2d, FtPause."""
+    def from_case(cls, case, params: dict | None = None) -> "FloatingSystem":
+        """From a :class:`dsph.casexml.CaseXml`: its floating blocks, gravity, data2d, FtPause.
+
+        ``params``: the run's resolved parameters (XML < command line, e.g. ``-ftpause``); by
+        default the XML's own.
+        """
         file = case.file or "Case.xml"
         dirdata = Path(file).parent
         bodies = []
@@ -365,7 +371,7 @@ class FloatingSystem:
                 translation_dof=np.array(fd.translation_dof), rotation_dof=np.array(fd.rotation_dof),
                 linearvelini=np.array(fd.linearvelini), angularvelini=np.array(fd.angularvelini),
                 tables=tables))
-        prm = case.resolved_parameters()
+        prm = case.resolved_parameters() if params is None else params
         return cls(bodies, case.constants.gravity, case.constants.data2d, prm.get("FtPause", 0.0), file)
 
     # -- one update --------------------------------------------------------------------------
@@ -453,10 +459,15 @@ class FloatingSystem:
                     fluforcelin=np.float32(flin), fluforceang=np.float32(fang),
                     preacelin=np.float32(pre_lin), preaceang=np.float32(pre_ang))
 
-    def float_info_head(self, time_out: float, mkboundfirst: int, app_name: str = "pydsph") -> FloatInfoHead:
-        """Head item of PartFloatInfo.ibi4 (spec §2.5; Radius 0 as without periodicity)."""
+    def float_info_head(self, time_out: float, mkboundfirst: int, app_name: str = "pydsph",
+                        main_file: bool = True) -> FloatInfoHead:
+        """Head item of PartFloatInfo.ibi4 (spec §2.5; Radius 0 as without periodicity).
+
+        ``main_file=False`` with ``time_out`` = TimeOutExtra: the head of PartFloatInfo2.ibi4.
+        """
         return FloatInfoHead(
-            app_name=app_name, time_out=time_out, mk_bound_first=mkboundfirst, ft_count=len(self.bodies),
+            app_name=app_name, main_file=main_file, time_out=time_out, mk_bound_first=mkboundfirst,
+            ft_count=len(self.bodies),
             mkbound=np.array([b.mkbound for b in self.bodies], dtype=np.uint16),
             beginp=np.array([b.begin for b in self.bodies], dtype=np.uint32),
             countp=np.array([b.count for b in self.bodies], dtype=np.uint32),

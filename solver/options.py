@@ -7,6 +7,7 @@ reads more tokens).  Parameter options come from the one table in :mod:`dsph.par
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -24,7 +25,7 @@ UNSUPPORTED = {
     "vres": "variable resolution is not supported", "vres_fast": "variable resolution is not supported",
     "vres_order": "variable resolution is not supported",
     "vres_threshold": "variable resolution is not supported",
-    "ddtramp": "-ddtramp is not supported yet", "toutx": "-toutx (extra output) is not supported yet",
+    "ddtramp": "-ddtramp is not supported yet",
     "restartchrono": "Chrono coupling is not supported", "svextraparts": "-svextraparts is not supported",
     "domain_fixed": "-domain_fixed is not supported yet",
 }
@@ -45,6 +46,10 @@ Run options:
   -sv:<list>              outputs: none, binx, info, csv, vtk (binx+info default)
   -svres[:0/1]            write Run.csv (default 1)
   -svtimers[:0/1] -stable -nortimes[:0/1] -createdirs[:0/1]   accepted
+Extra output (-toutx:<t> or XML TimeOutExtra; t >= 0 [s], 0: every step, -1: off): one record
+  at the start and one after the step reaching each multiple of t, in data/PartFloatInfo2.ibi4
+  (floating bodies) and data/PartMotionRef2.ibi4 (moving or floating bodies), with binx output;
+  a case without moving or floating bodies writes nothing extra.
 Parameter options (override the XML <parameters>):
 """
 
@@ -173,6 +178,10 @@ def parse(argv: list[str]) -> RunOptions:
                 raise DsphError(f'Parameter "{a}" unrecognised or invalid', element=elem)
             if ov.get("Boundary", 1) != 1:
                 raise DsphError(UNSUPPORTED["mdbc"], element=elem)
+            tx = ov.get("TimeOutExtra", -1)
+            if tx != -1 and not (tx >= 0 and math.isfinite(tx)):
+                raise DsphError(f"expected -toutx:<t> with t >= 0 [s] (0: every step) or -1 (off), "
+                                f"not {texts[0]!r}", element=elem)
             o.overrides.update(ov)
     if positional:
         o.case = Path(positional[0])

@@ -4,9 +4,17 @@ Written through :mod:`dsph.files` (every file atomically): ``Part_NNNN.bi4`` (fl
 unless SavePosDouble), ``PartInfo.ibi4`` (one item per part), ``Part_Head.ibi4``,
 ``PartOut_000.obi4`` (created at start, one item per part with exclusions),
 ``PartMotionRef.ibi4`` when moving or floating bodies exist and ``PartFloatInfo.ibi4`` with floatings.
+
+Extra output (``-toutx:<t>`` / TimeOutExtra >= 0, spec §2.5, §5.1): ``PartMotionRef2.ibi4`` (moving
+or floating bodies) and ``PartFloatInfo2.ibi4`` (floatings), heads with ``MainFile`` false and
+``TimeOut`` = t.  As DualSPHysics (``JDsPartFloatSave`` / ``JDsPartMotionSave``), the records of one
+PART number are kept and appended as one item at that PART (plain with one record, the buffered
+``Count`` variant with several): one record at the start (Cpart of the first PART), then one after
+the step that reaches each extra output time, labelled with the number of the next PART.
 """
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -68,6 +76,10 @@ class DataWriter:
             case_nfloat=case.nfloat, case_nfluid=case.nfluid, blocks=_mk_blocks(case)))
         files.write_part_out(self.dir / "PartOut_000.obi4", files.PartOut(self.out_head, []))
         self.motion_ref = None
+        self.extra_timeout: float | None = None     # TimeOutExtra when the extra output is on
+        self._extra_float: list[files.FloatInfoPart] = []
+        self._extra_motion: list[files.MotionRefPart] = []
+        self._extra_float_head = None
 
     def part(self, cpart: int, time: float, step: int, nout: int, domain: tuple, stats: dict,
              idp: np.ndarray, pos: np.ndarray, vel: np.ndarray, rho: np.ndarray) -> Path:
@@ -93,6 +105,41 @@ class DataWriter:
         """Append the floating bodies' record of this part to PartFloatInfo.ibi4."""
         head = floatings.float_info_head(float(self.cfg.p("TimeOut")), self.case.mkboundfirst, APP_NAME)
         files.append_float_info(self.dir / "PartFloatInfo.ibi4", head, floatings.float_info_part(cpart))
+
+    # -- extra output (-toutx) ------------------------------------------------------------------
+    def start_extra(self, time_out_extra: float, floatings) -> None:
+        """Switch the extra output on (call after :meth:`start_motion_ref`, before the first part)."""
+        self.extra_timeout = float(time_out_extra)
+        if floatings is not None:
+            self._extra_float_head = floatings.float_info_head(self.extra_timeout, self.case.mkboundfirst,
+                                                               APP_NAME, main_file=False)
+
+    def extra_record(self, cpart: int, time: float, step: int, float_part, posref) -> None:
+        """Keep one extra-output record (``float_part`` a :class:`dsph.files.FloatInfoPart` or None,
+        ``posref`` the reference positions or None); records of an earlier PART number are
+        written first, as DualSPHysics does when the number changes."""
+        if self.extra_timeout is None:
+            return
+        kept = self._extra_float or self._extra_motion
+        if kept and kept[0].cpart != cpart:
+            self.flush_extra()
+        if float_part is not None and self._extra_float_head is not None:
+            self._extra_float.append(replace(float_part, cpart=cpart))
+        if posref is not None and self.motion_ref is not None:
+            self._extra_motion.append(files.MotionRefPart(
+                cpart=cpart, time=float(time), step=step, posref=np.asarray(posref, dtype=np.float64)))
+
+    def flush_extra(self) -> None:
+        """Append the kept extra records to PartFloatInfo2.ibi4 / PartMotionRef2.ibi4 (at every part
+        and at the end of the run)."""
+        if self._extra_float:
+            files.append_float_info_records(self.dir / "PartFloatInfo2.ibi4", self._extra_float_head,
+                                            self._extra_float)
+            self._extra_float = []
+        if self._extra_motion:
+            head = replace(self.motion_ref, main_file=False, time_out=self.extra_timeout)
+            files.append_motion_ref_records(self.dir / "PartMotionRef2.ibi4", head, self._extra_motion)
+            self._extra_motion = []
 
     def start_motion_ref(self, mkbound: list[int], nmoving: int, nid: np.ndarray, ref_ids: np.ndarray,
                          ref_pos: np.ndarray, dis: np.ndarray) -> None:

@@ -3,7 +3,9 @@
 Phases: load Case.xml + Case.bi4 and resolve parameters (XML < command line) -> configure
 (derived constants, domain, kernels compiled or loaded from the numba cache, timed apart) ->
 initial cell division and Part_0000 -> steps until TimeMax (or -nsteps), a PART at the first step
-end past each TimeOut multiple -> summary, Run.csv, RunPARTs.csv.
+end past each TimeOut multiple (and, with TimeOutExtra >= 0 and moving or floating bodies, an
+extra record at the first step end past each TimeOutExtra multiple) -> summary, Run.csv,
+RunPARTs.csv.
 """
 from __future__ import annotations
 
@@ -40,6 +42,30 @@ def _check_supported(params: dict, case, file: str) -> None:
                         file=file, element="floating")
     if str(params.get("DtFixedFile", "NONE")).upper() != "NONE":
         raise DsphError("DtFixedFile is not supported yet", file=file, element='parameter key="DtFixedFile"')
+
+
+def _time_out_extra(params: dict, opts: RunOptions, file: str) -> float:
+    """TimeOutExtra [s] (XML, or -toutx which overrides it): -1 off, 0 every step, else the interval."""
+    v = float(params["TimeOutExtra"])
+    if v != -1 and not (v >= 0 and math.isfinite(v)):
+        cli = "TimeOutExtra" in opts.overrides
+        raise DsphError(f"TimeOutExtra={v:g}: expected a time >= 0 [s] (0: every step) or -1 (off)",
+                        file=None if cli else file,
+                        element="-toutx" if cli else 'parameter key="TimeOutExtra"')
+    return v
+
+
+def next_extra_time(t: float, toutx: float) -> float:
+    """First multiple of ``toutx`` after ``t`` (JSph::TimeOutExtraUpdate); ``t`` itself when
+    ``toutx`` is 0, so that every later step gives a record."""
+    if toutx == 0:
+        return t
+    ct = int(t / toutx)
+    tnext = toutx * ct
+    while tnext <= t:
+        ct += 1
+        tnext = toutx * ct
+    return tnext
 
 
 def _summary_lines(case) -> list[str]:
@@ -106,6 +132,7 @@ def run(opts: RunOptions) -> int:
         log(f"XML-App: {case.app}")
     params = case.resolved_parameters(opts.overrides)
     _check_supported(params, case, str(xml_file))
+    toutx = _time_out_extra(params, opts, str(xml_file))
     if opts.partbegin is not None:
         particles = read_part(opts.partbegin_dir / f"Part_{opts.partbegin:04d}.bi4")
         head = read_case_bi4(bi4_file).head
@@ -127,7 +154,7 @@ def run(opts: RunOptions) -> int:
     floatings = None
     if case.nfloat:
         from solver.floating import FloatingSystem
-        floatings = FloatingSystem.from_case(case)
+        floatings = FloatingSystem.from_case(case, params)   # -ftpause included
     sim = Simulation(case, particles, cfg, motion, floatings)
     if opts.partbegin is not None:
         sim.time = float(particles.time)
@@ -143,6 +170,14 @@ def run(opts: RunOptions) -> int:
         log(line)
         if line.startswith("Kernel="):
             log(*klines)
+        if line.startswith("TimePartExtra="):
+            if not (case.nfloat or case.nmoving):
+                log("  (no moving or floating bodies: the extra output writes nothing)")
+            elif not opts.sv_binx:
+                log("  (binx output off: the extra output writes nothing)")
+            else:
+                log("  (extra output: data/" + ", data/".join(
+                    (["PartFloatInfo2.ibi4"] if case.nfloat else []) + ["PartMotionRef2.ibi4"]) + ")")
     log(f"CaseNp={case.np:,}", f"CaseNbound={case.nb:,}", f"CaseNfixed={case.nfixed:,}",
         f"CaseNmoving={case.nmoving:,}", f"CaseNfloat={case.nfloat:,}", f"CaseNfluid={case.nfluid:,}",
         f'PeriodicActive="{cfg.periodic.label if cfg.periodic is not None else "None"}"',
@@ -223,16 +258,31 @@ def run(opts: RunOptions) -> int:
             writer.motion_ref_part(cp, sim.time, sim.nstep, sim.motion_ref_positions())
         if writer is not None and floatings is not None:
             writer.float_info(floatings, cp)
+        if writer is not None:
+            writer.flush_extra()
         state.update(last_wall=now, last_step=sim.nstep, dts=[], dtmodif=sim.dtstep.dtmodif,
                      nout=dict(sim.nout))
         gauges.save(dirout)
         log.flush()
 
+    def save_extra(cp: int) -> None:
+        """One extra-output record (-toutx) of the state now, labelled with PART number cp."""
+        writer.extra_record(cp, sim.time, sim.nstep,
+                            floatings.float_info_part(cp) if floatings is not None else None,
+                            sim.motion_ref_positions() if writer.motion_ref is not None else None)
+
+    extra = writer is not None and toutx >= 0 and (motion is not None or floatings is not None)
     if writer is not None and (motion is not None or floatings is not None):
         writer.start_motion_ref(*sim.motion_ref_setup())
+    if extra:
+        writer.start_extra(toutx, floatings)
+        save_extra(cpart)
     save_part(cpart)
     tnext = tout * (math.floor(sim.time / tout + 1e-9) + 1)
-    sim.tnext = tnext
+    tnextx = next_extra_time(sim.time, toutx) if extra else math.inf
+    # The floatings keep their record (forces summed also during FtPause, step number) at both
+    # output times: Simulation.run_floatings compares the step end with tnext.
+    sim.tnext = min(tnext, tnextx)
     bar = None
     if runlog.is_terminal():
         from tqdm import tqdm
@@ -247,17 +297,22 @@ def run(opts: RunOptions) -> int:
             gauges.measure(sim)
             if bar is not None:
                 bar.update(min(sim.time, tmax) - bar.n)
+            if sim.time >= tnextx:
+                save_extra(cpart + 1)
+                tnextx = next_extra_time(sim.time, toutx)
             if sim.time >= tnext or (opts.nsteps is not None and sim.nstep >= opts.nsteps):
                 cpart += 1
                 save_part(cpart)
                 tnext = tout * (math.floor(sim.time / tout + 1e-9) + 1)
-                sim.tnext = tnext
+            sim.tnext = min(tnext, tnextx)
     except SimulationAbort as e:
         aborted = e
     finally:
         if bar is not None:
             bar.close()
             log.bar = None
+        if writer is not None:
+            writer.flush_extra()       # records after the last PART (or before an abort)
     t_end = _time.perf_counter()
     sim_run = t_end - state["sim_start"]
     sim_cpu = _time.process_time() - state["cpu_start"]
@@ -292,6 +347,11 @@ def run(opts: RunOptions) -> int:
         log("- data/PartMotionRef.ibi4....: Binary file with reference points of moving and floating bodies.")
     if writer is not None and floatings is not None:
         log("- data/PartFloatInfo.ibi4....: Binary file with floating body data for each PART.")
+    if extra:
+        log("- data/PartMotionRef2.ibi4...: Extra binary file with reference points of moving and "
+            f"floating bodies (every {toutx:g} s).")
+        if floatings is not None:
+            log(f"- data/PartFloatInfo2.ibi4...: Extra binary file with floating data (every {toutx:g} s).")
     for name in gauges.save(dirout):
         log(f"- {name + ':':<27} gauge measurements (time and values, one row per output).")
     log("", f"Finished execution (code={1 if aborted else 0}).")
