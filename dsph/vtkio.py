@@ -21,7 +21,7 @@ from vtk.util import numpy_support
 from dsph.atomic import atomic_path, write_bytes
 
 _VTK_ARRAYS = {"u1": vtk.vtkUnsignedCharArray, "u2": vtk.vtkUnsignedShortArray,
-               "u4": vtk.vtkUnsignedIntArray, "i4": vtk.vtkIntArray,
+               "u4": vtk.vtkUnsignedIntArray, "i2": vtk.vtkShortArray, "i4": vtk.vtkIntArray,
                "f4": vtk.vtkFloatArray, "f8": vtk.vtkDoubleArray}
 
 

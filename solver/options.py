@@ -43,7 +43,14 @@ Run options:
   -nsteps:<n>             stop after n steps
   -cfl:<c>                CFL number (overrides <cflnumber> of the constants)
   -partbegin:<n> <dir>    restart from <dir>/Part_<n>.bi4
-  -sv:<list>              outputs: none, binx, info, csv, vtk (binx+info default)
+  -sv:<list>              output formats, comma-separated, read left to right (default binx,info):
+                            none      switch every format off (-sv:none,vtk = VTK only)
+                            binx|bin  data/Part_NNNN.bi4, Part_Head.ibi4, PartOut_000.obi4
+                                      (+ PartMotionRef/PartFloatInfo with moving/floating bodies)
+                            info|inf  data/PartInfo.ibi4
+                            vtk       vtks/PartVtk_NNNN.vtk (all particles: Idp, Vel, Rho, Type)
+                            csv       data/PartCsv_NNNN.csv (Pos, Idp, Vel, Rho, Type; ';')
+                            all       every format above (a pydsph extra)
   -svres[:0/1]            write Run.csv (default 1)
   -svtimers[:0/1] -stable -nortimes[:0/1] -createdirs[:0/1]   accepted
 Extra output (-toutx:<t> or XML TimeOutExtra; t >= 0 [s], 0: every step, -1: off): one record
@@ -69,6 +76,8 @@ class RunOptions:
     svres: bool = True
     sv_binx: bool = True
     sv_info: bool = True
+    sv_vtk: bool = False
+    sv_csv: bool = False
     overrides: dict = field(default_factory=dict)
     cfl: float | None = None
     help: bool = False
@@ -163,15 +172,7 @@ def parse(argv: list[str]) -> RunOptions:
         elif word == "svres":
             o.svres = _bool(texts, word)
         elif word == "sv":
-            names = [t.lower() for t in rest.split(",")] if rest else []
-            known = {"none", "binx", "bin", "info", "inf", "vtk", "csv", "all"}
-            bad = [n for n in names if n not in known]
-            if bad:
-                raise DsphError(f"unknown output format {bad[0]!r} (none, binx, info, vtk, csv)",
-                                element=elem)
-            if "none" in names:
-                o.sv_binx = any(n in ("binx", "bin") for n in names)
-                o.sv_info = any(n in ("info", "inf") for n in names)
+            _sv_formats(o, rest, elem)
         else:
             ov = prm.cli_override(word, texts)
             if ov is None:
@@ -190,6 +191,31 @@ def parse(argv: list[str]) -> RunOptions:
     if len(positional) > 2:
         raise DsphError(f"unexpected argument {positional[2]!r}", element="command line")
     return o
+
+
+#: ``-sv`` entries and the output flags of :class:`RunOptions` each one switches on.
+SV_FORMATS = {"binx": ("sv_binx",), "bin": ("sv_binx",), "info": ("sv_info",), "inf": ("sv_info",),
+              "vtk": ("sv_vtk",), "csv": ("sv_csv",), "all": ("sv_binx", "sv_info", "sv_vtk", "sv_csv")}
+_SV_CHOICES = "none, binx/bin, info/inf, vtk, csv, all"
+
+
+def _sv_formats(o: RunOptions, rest: str, elem: str) -> None:
+    """``-sv:<list>`` read left to right as JCfgRun does: ``none`` switches every format off,
+    each other entry switches its format on (binx+info stay on without ``none``)."""
+    if not rest:
+        raise DsphError(f"expected -sv:<list> of {_SV_CHOICES}", element=elem)
+    for name in rest.split(","):
+        key = name.strip().lower()
+        if key == "none":
+            o.sv_binx = o.sv_info = o.sv_vtk = o.sv_csv = False
+        elif key in SV_FORMATS:
+            for flag in SV_FORMATS[key]:
+                setattr(o, flag, True)
+        elif not key:
+            raise DsphError(f"empty output format in -sv:{rest} (expected {_SV_CHOICES})", element=elem)
+        else:
+            raise DsphError(f"unknown output format {name!r} in -sv:{rest} (expected {_SV_CHOICES})",
+                            element=elem)
 
 
 def _int(texts: list[str], elem: str, lo: int) -> int:

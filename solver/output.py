@@ -1,9 +1,15 @@
-"""Binary output of a run: ``data/`` files in DualSPHysics format (bi4-and-tools.md §2.2–2.7).
+"""Particle output of a run in DualSPHysics format (bi4-and-tools.md §2.2–2.7, §5.1, §5.5).
 
-Written through :mod:`dsph.files` (every file atomically): ``Part_NNNN.bi4`` (float ``Pos``
-unless SavePosDouble), ``PartInfo.ibi4`` (one item per part), ``Part_Head.ibi4``,
-``PartOut_000.obi4`` (created at start, one item per part with exclusions),
-``PartMotionRef.ibi4`` when moving or floating bodies exist and ``PartFloatInfo.ibi4`` with floatings.
+Binary ``data/`` files, written through :mod:`dsph.files` (every file atomically): with ``-sv:binx``
+``Part_NNNN.bi4`` (float ``Pos`` unless SavePosDouble), ``Part_Head.ibi4``, ``PartOut_000.obi4``
+(created at start, one item per part with exclusions), ``PartMotionRef.ibi4`` when moving or
+floating bodies exist and ``PartFloatInfo.ibi4`` with floatings; with ``-sv:info``
+``PartInfo.ibi4`` (one item per part).  As ``JSph::ConfigSaveData`` the two are independent.
+
+Text/VTK files of every part (:class:`PartFilesWriter`, ``JSph::SavePartData``), whether or not
+binx is on: ``-sv:vtk`` ``vtks/PartVtk_NNNN.vtk`` in the output folder, ``-sv:csv``
+``data/PartCsv_NNNN.csv`` in the data folder; all particles, float positions, arrays Idp, Vel,
+Rho and Type (0 fixed, 1 moving, 2 floating, 3 fluid, from the Idp ranges).
 
 Extra output (``-toutx:<t>`` / TimeOutExtra >= 0, spec §2.5, §5.1): ``PartMotionRef2.ibi4`` (moving
 or floating bodies) and ``PartFloatInfo2.ibi4`` (floatings), heads with ``MainFile`` false and
@@ -19,7 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from dsph import files
+from dsph import files, vtkio
+from dsph.atomic import atomic_path
 from dsph.casexml import CaseXml
 
 APP_NAME = "pydsph-DualSPHysics5 v5.4.355 (pydsph 0.1)"
@@ -38,14 +45,18 @@ class DataWriter:
     case : the Case.xml model; cfg : :class:`solver.config.RunConfig`.
     case_name, run_code, date : names written in the headers.
     case_pos_min, case_pos_max : particle box of Case.bi4.
+    binx : write Part_Head.ibi4, Part_NNNN.bi4 and PartOut_000.obi4 (``-sv:binx``).
+    info : write PartInfo.ibi4 (``-sv:info``).
     """
 
     def __init__(self, dirdata: Path, case: CaseXml, cfg, case_name: str, run_code: str, date: str,
-                 case_pos_min, case_pos_max):
+                 case_pos_min, case_pos_max, binx: bool = True, info: bool = True):
         self.dir = Path(dirdata)
         self.dir.mkdir(parents=True, exist_ok=True)
         self.case = case
         self.cfg = cfg
+        self.binx = bool(binx)
+        self.info = bool(info)
         self.pos_double = bool(int(cfg.p("SavePosDouble")))
         c = case.constants
         common = dict(case_name=case_name, data2d=c.dim == 2, data2d_posy=cfg.posy2d,
@@ -64,6 +75,13 @@ class DataWriter:
             map_pos_max=tuple(cfg.mapmax), rhop_min=float(cfg.p("RhopOutMin")),
             rhop_max=float(cfg.p("RhopOutMax")), case_np=case.np, case_nfixed=case.nfixed,
             case_nmoving=case.nmoving, case_nfloat=case.nfloat, case_nfluid=case.nfluid)
+        self.motion_ref = None
+        self.extra_timeout: float | None = None     # TimeOutExtra when the extra output is on
+        self._extra_float: list[files.FloatInfoPart] = []
+        self._extra_motion: list[files.MotionRefPart] = []
+        self._extra_float_head = None
+        if not self.binx:
+            return
         visco_kind = int(cfg.p("ViscoTreatment"))
         files.write_part_head(self.dir / "Part_Head.ibi4", files.PartHead(
             app_name=APP_NAME, date=date, run_code=run_code, case_name=case_name, data2d=c.dim == 2,
@@ -75,27 +93,26 @@ class DataWriter:
             case_np=case.np, case_nfixed=case.nfixed, case_nmoving=case.nmoving,
             case_nfloat=case.nfloat, case_nfluid=case.nfluid, blocks=_mk_blocks(case)))
         files.write_part_out(self.dir / "PartOut_000.obi4", files.PartOut(self.out_head, []))
-        self.motion_ref = None
-        self.extra_timeout: float | None = None     # TimeOutExtra when the extra output is on
-        self._extra_float: list[files.FloatInfoPart] = []
-        self._extra_motion: list[files.MotionRefPart] = []
-        self._extra_float_head = None
 
     def part(self, cpart: int, time: float, step: int, nout: int, domain: tuple, stats: dict,
-             idp: np.ndarray, pos: np.ndarray, vel: np.ndarray, rho: np.ndarray) -> Path:
-        """Write ``Part_<cpart>.bi4`` and append its values to PartInfo.ibi4."""
+             idp: np.ndarray, pos: np.ndarray, vel: np.ndarray, rho: np.ndarray) -> Path | None:
+        """Write ``Part_<cpart>.bi4`` (binx; its path is returned) and append its values to
+        PartInfo.ibi4 (info)."""
         values = files.PartValues(cpart=cpart, time=float(time), npok=len(idp), nout=nout, step=step,
                                   runtime=0.0, domain_min=tuple(domain[0]), domain_max=tuple(domain[1]),
                                   stats=stats)
-        path = self.dir / f"Part_{cpart:04d}.bi4"
-        files.write_part(path, files.PartData(head=self.head, values=values, idp=idp, pos=pos, vel=vel,
-                                              rhop=rho, pos_double=self.pos_double))
-        files.append_part_info(self.dir / "PartInfo.ibi4", self.info_head, values)
+        path = None
+        if self.binx:
+            path = self.dir / f"Part_{cpart:04d}.bi4"
+            files.write_part(path, files.PartData(head=self.head, values=values, idp=idp, pos=pos,
+                                                  vel=vel, rhop=rho, pos_double=self.pos_double))
+        if self.info:
+            files.append_part_info(self.dir / "PartInfo.ibi4", self.info_head, values)
         return path
 
     def part_out(self, cpart: int, time: float, idp, pos, vel, rho, motive) -> None:
-        """Append the particles excluded since the previous part (nothing when none)."""
-        if len(idp) == 0:
+        """Append the particles excluded since the previous part (nothing when none, or without binx)."""
+        if len(idp) == 0 or not self.binx:
             return
         files.append_part_out(self.dir / "PartOut_000.obi4", self.out_head, files.PartOutPart(
             cpart=cpart, time=float(time), nout=len(idp), idp=idp, pos=pos, vel=vel, rhop=rho,
@@ -158,3 +175,74 @@ class DataWriter:
         if self.motion_ref is not None:
             files.append_motion_ref(self.dir / "PartMotionRef.ibi4", self.motion_ref, files.MotionRefPart(
                 cpart=cpart, time=float(time), step=step, posref=np.asarray(posref, dtype=np.float64)))
+
+
+# -- the solver's own CSV and VTK files (-sv:csv, -sv:vtk) ---------------------------------------
+#: Columns of ``PartCsv_NNNN.csv`` (JOutputCsv: name, unit, then the separator after each field).
+CSV_HEADER = ("Pos.x [m];Pos.y [m];Pos.z [m];Idp;Vel.x [m/s];Vel.y [m/s];Vel.z [m/s];Rho [kg/m^3];"
+              "Type;")
+_CSV_ROW = "%15.7E;%15.7E;%15.7E;%u;%15.7E;%15.7E;%15.7E;%15.7E;%u;"
+
+
+def particle_types(idp: np.ndarray, nfixed: int, npb: int, nbound: int) -> np.ndarray:
+    """Type of each particle from its Idp as ``JSph::SavePartData``: 0 fixed (id < nfixed),
+    1 moving (id < npb = nfixed + nmoving), 2 floating (id < nbound), 3 fluid."""
+    idp = np.asarray(idp)
+    out = np.full(len(idp), 3, dtype=np.uint8)
+    out[idp < nbound] = 2
+    out[idp < npb] = 1
+    out[idp < nfixed] = 0
+    return out
+
+
+def write_part_csv(path: Path, idp, pos, vel, rho, ptype) -> None:
+    """``PartCsv_NNNN.csv``: the header line, then one row per particle (``%15.7E`` for the float
+    values as C printf widens them, ``%u`` for Idp and Type, each field followed by ``;``)."""
+    n = len(idp)
+    table = np.empty((n, 9), dtype=object)
+    table[:, 0:3] = np.asarray(pos, dtype=np.float32).astype(np.float64)
+    table[:, 3] = np.asarray(idp, dtype=np.int64)
+    table[:, 4:7] = np.asarray(vel, dtype=np.float32).astype(np.float64)
+    table[:, 7] = np.asarray(rho, dtype=np.float32).astype(np.float64)
+    table[:, 8] = np.asarray(ptype, dtype=np.int64)
+    with atomic_path(path) as tmp, open(tmp, "w", newline="") as f:
+        f.write(CSV_HEADER + "\n")
+        if n:
+            np.savetxt(f, table, fmt=_CSV_ROW, delimiter="", newline="\n")
+
+
+def write_part_vtk(path: Path, idp, pos, vel, rho, ptype) -> None:
+    """``PartVtk_NNNN.vtk``: legacy VTK 3.0 binary POLYDATA, float points with one vertex each,
+    ``SCALARS Idp int``, then ``FIELD FieldData 3`` with ``Vel`` (float, 3), ``Rho`` (float) and
+    ``Type`` (short), as ``JVtkLib::SaveVtkData`` writes them."""
+    poly = vtkio.points_polydata(np.asarray(pos, dtype=np.float32), {
+        "Idp": np.asarray(idp, dtype=np.int32), "Vel": np.asarray(vel, dtype=np.float32),
+        "Rho": np.asarray(rho, dtype=np.float32), "Type": np.asarray(ptype, dtype=np.int16)},
+        scalars="Idp")
+    vtkio.write_legacy(path, poly)
+
+
+class PartFilesWriter:
+    """The CSV (``<dirdata>/PartCsv_NNNN.csv``) and VTK (``<dirout>/vtks/PartVtk_NNNN.vtk``) file
+    of every part, for all particles present (``-sv:csv``, ``-sv:vtk``)."""
+
+    def __init__(self, dirout: Path, dirdata: Path, case: CaseXml, vtk: bool, csv: bool):
+        self.vtk_dir = Path(dirout) / "vtks" if vtk else None
+        self.csv_dir = Path(dirdata) if csv else None
+        for d in (self.vtk_dir, self.csv_dir):
+            if d is not None:
+                d.mkdir(parents=True, exist_ok=True)
+        self.limits = (case.nfixed, case.nfixed + case.nmoving, case.nb)
+
+    def part(self, cpart: int, idp: np.ndarray, pos: np.ndarray, vel: np.ndarray, rho: np.ndarray
+             ) -> list[Path]:
+        """Write the files of part ``cpart``; returns their paths."""
+        ptype = particle_types(idp, *self.limits)
+        out = []
+        if self.vtk_dir is not None:
+            out.append(self.vtk_dir / f"PartVtk_{cpart:04d}.vtk")
+            write_part_vtk(out[-1], idp, pos, vel, rho, ptype)
+        if self.csv_dir is not None:
+            out.append(self.csv_dir / f"PartCsv_{cpart:04d}.csv")
+            write_part_csv(out[-1], idp, pos, vel, rho, ptype)
+        return out

@@ -28,7 +28,7 @@ from solver import runlog
 from solver.config import RunConfig
 from solver.gauges import GaugeSystem
 from solver.options import RunOptions
-from solver.output import APP_NAME, DataWriter
+from solver.output import APP_NAME, DataWriter, PartFilesWriter
 from solver.simulation import Simulation, SimulationAbort
 
 def _check_supported(params: dict, case, file: str) -> None:
@@ -198,8 +198,13 @@ def run(opts: RunOptions) -> int:
     gauges.measure(sim, first=True)
     tmax = float(params["TimeMax"])
     tout = float(params["TimeOut"])
+    # -sv: binx (Part bi4 + the body files) and info (PartInfo) through DataWriter; vtk/csv apart.
     writer = DataWriter(dirdata, case, cfg, case_path.name, run_code, date0, head.case_pos_min,
-                        head.case_pos_max) if opts.sv_binx else None
+                        head.case_pos_max, binx=opts.sv_binx, info=opts.sv_info) \
+        if opts.sv_binx or opts.sv_info else None
+    binx = writer is not None and writer.binx
+    partfiles = PartFilesWriter(dirout, dirdata, case, vtk=opts.sv_vtk, csv=opts.sv_csv) \
+        if opts.sv_vtk or opts.sv_csv else None
     parts_rows: list[dict] = []
     cpart = int(opts.partbegin or 0)
     state = {"last_wall": _time.perf_counter(), "last_step": sim.nstep, "dts": [], "dtmodif": 0,
@@ -230,6 +235,9 @@ def run(opts: RunOptions) -> int:
             writer.part(cp, sim.time, sim.nstep, nout_part, (lo, hi), stats, st.idp[:n].copy(),
                         st.pos[:n].copy(), st.vel[:n].copy(), st.rho[:n].copy())
             writer.part_out(cp, sim.time, *out)
+        if partfiles is not None:
+            n = st.np
+            partfiles.part(cp, st.idp[:n], st.pos[:n], st.vel[:n], st.rho[:n])
         partrun = now - state["last_wall"]
         dnout = {m: sim.nout[m] - state["nout"][m] for m in (1, 2, 3)}
         parts_rows.append(dict(part=cp, time=sim.time, steps=nsteps_part, dtsmin=sim.dtstep.dtmodif
@@ -254,11 +262,11 @@ def run(opts: RunOptions) -> int:
                     f"Current np: {st.np:,}")
             log(f"  Dt: mean {stats['dtmean']:.6g}  min {stats['dtmin']:.6g}  max {stats['dtmax']:.6g}  "
                 f"(DtMin adjustments {sim.dtstep.dtmodif - state['dtmodif']})")
-        if writer is not None and writer.motion_ref is not None:
+        if binx and writer.motion_ref is not None:
             writer.motion_ref_part(cp, sim.time, sim.nstep, sim.motion_ref_positions())
-        if writer is not None and floatings is not None:
+        if binx and floatings is not None:
             writer.float_info(floatings, cp)
-        if writer is not None:
+        if binx:
             writer.flush_extra()
         state.update(last_wall=now, last_step=sim.nstep, dts=[], dtmodif=sim.dtstep.dtmodif,
                      nout=dict(sim.nout))
@@ -271,8 +279,8 @@ def run(opts: RunOptions) -> int:
                             floatings.float_info_part(cp) if floatings is not None else None,
                             sim.motion_ref_positions() if writer.motion_ref is not None else None)
 
-    extra = writer is not None and toutx >= 0 and (motion is not None or floatings is not None)
-    if writer is not None and (motion is not None or floatings is not None):
+    extra = binx and toutx >= 0 and (motion is not None or floatings is not None)
+    if binx and (motion is not None or floatings is not None):
         writer.start_motion_ref(*sim.motion_ref_setup())
     if extra:
         writer.start_extra(toutx, floatings)
@@ -311,7 +319,7 @@ def run(opts: RunOptions) -> int:
         if bar is not None:
             bar.close()
             log.bar = None
-        if writer is not None:
+        if binx:
             writer.flush_extra()       # records after the last PART (or before an abort)
     t_end = _time.perf_counter()
     sim_run = t_end - state["sim_start"]
@@ -338,14 +346,21 @@ def run(opts: RunOptions) -> int:
         "", "[Output files]",
         "- Run.out....................: Log file of the simulation.",
         "- Run.csv....................: One line CSV file with execution parameters and run data.",
-        "- RunPARTs.csv...............: Saves extra information of simulated PARTs.",
-        "- data/PartInfo.ibi4.........: Binary file with execution information for each instant.",
-        "- data/PartOut_000.obi4......: Binary file with particles excluded during simulation.",
-        "- data/Part_????.bi4.........: Binary file with particle data in different instants.",
-        "- data/Part_Head.ibi4........: Binary file with basic information of simulation data.")
-    if writer is not None and writer.motion_ref is not None:
+        "- RunPARTs.csv...............: Saves extra information of simulated PARTs.")
+    ddata = "" if dirdata == dirout else f"{opts.dirdataout.strip('/')}/"
+    listed = [(opts.sv_info, ddata + "PartInfo.ibi4",
+               "Binary file with execution information for each instant."),
+              (binx, ddata + "PartOut_000.obi4", "Binary file with particles excluded during simulation."),
+              (binx, ddata + "Part_????.bi4", "Binary file with particle data in different instants."),
+              (binx, ddata + "Part_Head.ibi4", "Binary file with basic information of simulation data."),
+              (opts.sv_vtk, "vtks/PartVtk_????.vtk", "VTK file with particle data (Idp, Vel, Rho, Type) "
+               "of each PART."),
+              (opts.sv_csv, ddata + "PartCsv_????.csv", "CSV file with particle data (Pos, Idp, Vel, Rho, "
+               "Type) of each PART.")]
+    log(*(f"- {name:.<27}: {text}" for on, name, text in listed if on))
+    if binx and writer.motion_ref is not None:
         log("- data/PartMotionRef.ibi4....: Binary file with reference points of moving and floating bodies.")
-    if writer is not None and floatings is not None:
+    if binx and floatings is not None:
         log("- data/PartFloatInfo.ibi4....: Binary file with floating body data for each PART.")
     if extra:
         log("- data/PartMotionRef2.ibi4...: Extra binary file with reference points of moving and "
