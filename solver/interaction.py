@@ -14,6 +14,13 @@ are float64 and their differences are cast to float32.  Each particle's sums run
 neighbours in the fixed cell order (z, y, contiguous x strip, cell-sorted particles), in a
 ``prange`` over target particles without atomics: results do not depend on the thread count.
 
+Speed (``benchmarks/run_all.py``): the neighbours are read from a packed copy with one array
+per component (:func:`pack_pairdata`), and each x strip is one branch-free loop over whole
+blocks of :data:`VW` candidates, masked outside the support, which LLVM vectorises (8 float32
+lanes).  The sums are reassociated by the vectoriser, so they differ from a sequential sum by
+float32 rounding (the same lane order every run; agreement with DualSPHysics is unchanged, see
+tests/test_solver_fixtures.py).
+
 The float32 constants travel in one array indexed by the ``C_*`` names below
 (:func:`pack_constants`); kernel functions and constants come from :mod:`dsph.kernels`
 (Wendland: KA=awen, KB=bwenh; cubic: KA..KF = a2, c1, d1, c2, a24, 1/W(Δp)).
@@ -21,7 +28,9 @@ The float32 constants travel in one array indexed by the ``C_*`` names below
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from llvmlite import ir
+from numba import njit, prange, types
+from numba.extending import intrinsic
 
 from dsph.kernels import KernelConstants, cubic_fac, cubic_tensil, wendland_fac
 from solver.density_diffusion import fourtakas, molteni
@@ -38,6 +47,13 @@ VISCO_ARTIFICIAL, VISCO_LAMINARSPS, VISCO_LAMINAR = 1, 2, 3
 TYPE_FIXED, TYPE_MOVING, TYPE_FLOATING, TYPE_FLUID = 0, 1, 2, 3
 
 ALMOSTZERO = np.float32(1e-18)
+#: Strip loops run over whole blocks of VW candidates (the tail masked), so they vectorise with
+#: no scalar remainder; the packed pair data has PAD >= VW harmless rows after the last particle.
+VW = 8
+PAD = 16
+#: Reassociation lets LLVM vectorise the neighbour sums (as DualSPHysics is built with fast-math);
+#: no NaN/inf assumptions, so a NaN still reaches the checks after the step.
+FASTMATH = {"reassoc", "nsz"}
 
 
 def pack_constants(*, h: float, kernel: int, dim3: bool, cs0: float, visco: float,
@@ -80,190 +96,300 @@ def kernel_fac(rr2, cte, kernel):
     return cubic_fac(rr2, cte[C_H], cte[C_KB], cte[C_KC], cte[C_KD])
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pos, vel, rho, press, ptype, mass,
-                 cte, acc, taua, tau, dim3, kernel, visco_kind, ddt, floating, shift, boundp2):
+@intrinsic
+def f32_bits(typingctx, x):
+    """The bits of a float32 as an int32 (an LLVM bitcast): for x >= 0 the integer order is the
+    float order, so a maximum over non-negative floats can be an integer maximum (which vectorises;
+    a float maximum does not without dropping NaN semantics)."""
+    if x != types.float32:
+        return None
+
+    def codegen(context, builder, sig, args):
+        return builder.bitcast(args[0], ir.IntType(32))
+    return types.int32(types.float32), codegen
+
+
+@intrinsic
+def bits_f32(typingctx, x):
+    """Inverse of :func:`f32_bits`."""
+    if x != types.int32:
+        return None
+
+    def codegen(context, builder, sig, args):
+        return builder.bitcast(args[0], ir.FloatType())
+    return types.float32(types.int32), codegen
+
+
+def new_pairdata(n: int) -> tuple:
+    """Packed neighbour data for up to ``n`` particles plus :data:`PAD` rows of padding.
+
+    ``(px, py, pz, vx, vy, vz, rho, press, mass, ptype, tau)``: float64 positions, float32
+    velocities, density, pressure, mass, uint8 type, (n+PAD, 6) float32 SPS stress.  One array per
+    component, so the strip loops read contiguous memory.
+    """
+    m = n + PAD
+    return (np.full(m, 1e30), np.full(m, 1e30), np.full(m, 1e30), np.zeros(m, np.float32),
+            np.zeros(m, np.float32), np.zeros(m, np.float32), np.ones(m, np.float32),
+            np.zeros(m, np.float32), np.ones(m, np.float32), np.full(m, TYPE_FLUID, np.uint8),
+            np.zeros((m, 6), np.float32))
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def pack_pairdata(n, pos, vel, rho, press, ptype, mass, tau, sps, pk):
+    """Copy particles ``[0, n)`` into the packed arrays ``pk`` (:func:`new_pairdata`), and make the
+    :data:`PAD` rows after them harmless (far away, at rest, unit density) for the masked tails
+    of the strip loops."""
+    px, py, pz, vx, vy, vz, rh, pr, ms, pt, tu = pk
+    for p in prange(n):
+        px[p] = pos[p, 0]
+        py[p] = pos[p, 1]
+        pz[p] = pos[p, 2]
+        vx[p] = vel[p, 0]
+        vy[p] = vel[p, 1]
+        vz[p] = vel[p, 2]
+        rh[p] = rho[p]
+        pr[p] = press[p]
+        ms[p] = mass[p]
+        pt[p] = ptype[p]
+        if sps:
+            for k in range(6):
+                tu[p, k] = tau[p, k]
+    for p in range(n, n + PAD):
+        px[p] = 1e30
+        py[p] = 1e30
+        pz[p] = 1e30
+        vx[p] = 0.0
+        vy[p] = 0.0
+        vz[p] = 0.0
+        rh[p] = 1.0
+        pr[p] = 0.0
+        ms[p] = 1.0
+        pt[p] = TYPE_FLUID
+        for k in range(6):
+            tu[p, k] = 0.0
+
+
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, acc, taua, dim3, kernel,
+                 visco_kind, ddt, floating, shift, boundp2):
     """Sum the contributions of particles ``b0..b1`` (one contiguous cell strip) on particle a.
 
-    ``acc`` = (ace.x, ace.y, ace.z, rhodot, ddt sum, viscdt max, ddt cancelled, gradC.x,
-    gradC.y, gradC.z, div r, shifting cancelled) in float32 (flags bool); the updated tuple is
+    ``acc`` = (ace.x, ace.y, ace.z, rhodot, ddt sum, viscdt max (float bits, :func:`f32_bits`),
+    DDT cancellations, gradC.x, gradC.y, gradC.z, div r, shifting cancellations, and with
+    Laminar+SPS the velocity-gradient sums xx, xy+yx, xz+zx, yy, yz+zy, zz); the updated tuple is
     returned.  Momentum §2.3 (pressure :math:`(p_a+p_b)/(\\rho_a\\rho_b)` + tensile term),
     viscosity §2.4/2.5, continuity §2.6 (:math:`m_b\\mathbf v_{ab}\\cdot\\nabla W\\,\\rho_a/\\rho_b`),
-    DDT §2.7 with its cancellation rules, viscous dt term §2.9, shifting sums of §8
+    DDT §2.7 (a DBC neighbour cancels DDT 1 and 2, a light floating neighbour cancels DDT 1,
+    DDT 2/3 skip floating neighbours), viscous dt term §2.9, shifting sums of §8
     (:math:`\\nabla C_a=\\sum_b V_b\\nabla_aW_{ab}`,
-    :math:`\\nabla\\cdot\\mathbf r_a=-\\sum_b V_b\\mathbf r_{ab}\\cdot\\nabla_aW_{ab}`), switched off by
-    any boundary or floating neighbour (mode 1) or fixed neighbour (mode 2).  Laminar+SPS (§2.5):
-    ``taua`` = :math:`\\tilde\\tau_a` (6 float32: xx, xy, xz, yy, yz, zz), ``tau`` the array of
-    :math:`\\tilde\\tau` (0 for boundary and floating neighbours); ``acc[12:18]`` are the running
-    velocity-gradient sums (xx, xy+yx, xz+zx, yy, yz+zy, zz).
+    :math:`\\nabla\\cdot\\mathbf r_a=-\\sum_b V_b\\mathbf r_{ab}\\cdot\\nabla_aW_{ab}`), cancelled by
+    any boundary or floating neighbour (mode 1) or fixed neighbour (mode 2); Laminar+SPS (§2.5)
+    with ``taua`` = :math:`\\tilde\\tau_a` (xx, xy, xz, yy, yz, zz) and the packed
+    :math:`\\tilde\\tau` (0 for boundary and floating neighbours).
+
+    The loop runs over whole blocks of :data:`VW` candidates without branches, so that it
+    vectorises: a candidate outside the support (or past ``b1``, in the next strip or the padding)
+    gets :math:`\\mathbf r=0`, :math:`r^2=4h^2`, which makes every term exactly zero.
     """
+    px, py, pz, vx, vy, vz, rho, press, mass, ptype, tau = pk
     fourh2 = cte[C_FOURH2]
     eta2 = cte[C_ETA2]
     zero = np.float32(0.0)
-    acx, acy, acz, arp, dl, visc, cancel, sgx, sgy, sgz, sdiv, scancel, gxx, gxy, gxz, gyy, gyz, gzz = acc
-    for b in range(b0, b1):
-        drx = np.float32(pax - pos[b, 0])
-        dry = np.float32(pay - pos[b, 1]) if dim3 else zero
-        drz = np.float32(paz - pos[b, 2])
+    acx, acy, acz, arp, dl, visc, ncancel, sgx, sgy, sgz, sdiv, nscancel, gxx, gxy, gxz, gyy, gyz, gzz = acc
+    # Unsigned indices: no negative-index wraparound, so the loads stay contiguous vector loads.
+    for b in range(np.uint64(b0), np.uint64(b0 + ((b1 - b0 + VW - 1) // VW) * VW)):
+        drx = np.float32(pax - px[b])
+        dry = np.float32(pay - py[b]) if dim3 else zero
+        drz = np.float32(paz - pz[b])
         if dim3:
             rr2 = drx * drx + dry * dry + drz * drz
         else:
             rr2 = drx * drx + drz * drz
-        if rr2 <= fourh2 and rr2 >= ALMOSTZERO:
-            fac = kernel_fac(rr2, cte, kernel)
-            frx = fac * drx
-            fry = fac * dry
-            frz = fac * drz
-            ftp2 = False
+        inside = (rr2 <= fourh2) & (rr2 >= ALMOSTZERO) & (b < np.uint64(b1))
+        drx = drx if inside else zero
+        dry = dry if inside else zero
+        drz = drz if inside else zero
+        rr2 = rr2 if inside else fourh2
+        fac = kernel_fac(rr2, cte, kernel)
+        frx = fac * drx
+        fry = fac * dry
+        frz = fac * drz
+        ftp2 = False
+        if boundp2:
+            massb = cte[C_MASSB]
+        else:
+            massb = cte[C_MASSF]
+            if floating:
+                ftp2 = inside & (ptype[b] == TYPE_FLOATING)
+                massb = mass[b]
+                if ddt == 1:
+                    ncancel += np.int32(ftp2 & (massb <= cte[C_MASSF12]))
+        rhob = rho[b]
+        prb = press[b]
+        # Momentum: pressure (+ cubic tensile correction).
+        prs = (pra + prb) / (rhoa * rhob)
+        if kernel == KERNEL_CUBIC:
+            prs += cubic_tensil(rr2, cte[C_H], cte[C_KA], cte[C_KE], cte[C_KF], pra, rhoa, prb, rhob)
+        p_vpm = -prs * massb
+        acx += p_vpm * frx
+        if dim3:
+            acy += p_vpm * fry
+        acz += p_vpm * frz
+        # Continuity.
+        dvx = vax - vx[b]
+        dvy = (vay - vy[b]) if dim3 else zero
+        dvz = vaz - vz[b]
+        if dim3:
+            arp += massb * (dvx * frx + dvy * fry + dvz * frz) * (rhoa / rhob)
+            dot3 = drx * frx + dry * fry + drz * frz
+        else:
+            arp += massb * (dvx * frx + dvz * frz) * (rhoa / rhob)
+            dot3 = drx * frx + drz * frz
+        # Density diffusion; its cancellation is counted here and applied by the caller.
+        if ddt != 0:
             if boundp2:
-                massb = cte[C_MASSB]
+                if ddt <= 2:
+                    ncancel += np.int32(inside)
+            elif ddt == 1:
+                dl += molteni(rhoa, rhob, massb, dot3, rr2, eta2, cte[C_DDTKHCS0])
             else:
-                massb = cte[C_MASSF]
-                if floating:
-                    ftp2 = ptype[b] == TYPE_FLOATING
-                    if ftp2:
-                        massb = mass[b]
-                        if ddt == 1 and massb <= cte[C_MASSF12]:
-                            cancel = True
-            rhob = rho[b]
-            prb = press[b]
-            # Momentum: pressure (+ cubic tensile correction).
-            prs = (pra + prb) / (rhoa * rhob)
-            if kernel == KERNEL_CUBIC:
-                prs += cubic_tensil(rr2, cte[C_H], cte[C_KA], cte[C_KE], cte[C_KF], pra, rhoa, prb, rhob)
-            p_vpm = -prs * massb
-            acx += p_vpm * frx
+                dd = fourtakas(rhoa, rhob, massb, dot3, rr2, eta2, cte[C_DDTKHCS0], drz,
+                               cte[C_DDTGZ], cte[C_RHO0], cte[C_INVGAMMA])
+                dl += zero if ftp2 else dd
+        # Shifting sums (boundary neighbours with massbound and their own density).
+        if shift != 0:
+            if shift == 1:
+                nscancel += np.int32(inside) if boundp2 else np.int32(ftp2)
+            elif shift == 2 and boundp2:
+                nscancel += np.int32(inside & (ptype[b] == TYPE_FIXED))
+            vb = massb / rhob
+            sgx += vb * frx
+            sgy += vb * fry
+            sgz += vb * frz
+            sdiv -= vb * dot3
+        # Viscosity and viscous dt term.
+        if dim3:
+            dot = drx * dvx + dry * dvy + drz * dvz
+        else:
+            dot = drx * dvx + drz * dvz
+        dot_rr2 = dot / (rr2 + eta2)
+        vbits = f32_bits(dot_rr2 if dot_rr2 > zero else zero)
+        visc = vbits if vbits > visc else visc
+        alpha = cte[C_VISCOB] if boundp2 else cte[C_VISCO]
+        if visco_kind == VISCO_ARTIFICIAL:
+            pi_visc = artificial_coef(dot, dot_rr2, rhoa, rhob, alpha, cte[C_CS0], cte[C_H], massb)
+            acx -= pi_visc * frx
             if dim3:
-                acy += p_vpm * fry
-            acz += p_vpm * frz
-            # Continuity.
-            dvx = vax - vel[b, 0]
-            dvy = (vay - vel[b, 1]) if dim3 else zero
-            dvz = vaz - vel[b, 2]
+                acy -= pi_visc * fry
+            acz -= pi_visc * frz
+        else:
+            if visco_kind == VISCO_LAMINARSPS:
+                # Velocity gradient (-V_b v_ab (x) gradW) and SPS stress term m_b (tau_a+tau_b).gradW.
+                volp2 = -massb / rhob
+                dv = dvx * volp2
+                gxx += dv * frx
+                gxy += dv * fry
+                gxz += dv * frz
+                dv = dvy * volp2
+                gxy += dv * frx
+                gyy += dv * fry
+                gyz += dv * frz
+                dv = dvz * volp2
+                gxz += dv * frx
+                gyz += dv * fry
+                gzz += dv * frz
+                own = not (boundp2 or ftp2)
+                txx = taua[0] + (tau[b, 0] if own else zero)
+                txy = taua[1] + (tau[b, 1] if own else zero)
+                txz = taua[2] + (tau[b, 2] if own else zero)
+                tyy = taua[3] + (tau[b, 3] if own else zero)
+                tyz = taua[4] + (tau[b, 4] if own else zero)
+                tzz = taua[5] + (tau[b, 5] if own else zero)
+                acx += massb * (txx * frx + txy * fry + txz * frz)
+                acy += massb * (txy * frx + tyy * fry + tyz * frz)
+                acz += massb * (txz * frx + tyz * fry + tzz * frz)
+            vtemp = laminar_coef(rr2, eta2, rhoa, rhob, alpha, dot3, massb)
+            acx += vtemp * dvx
             if dim3:
-                arp += massb * (dvx * frx + dvy * fry + dvz * frz) * (rhoa / rhob)
-            else:
-                arp += massb * (dvx * frx + dvz * frz) * (rhoa / rhob)
-            # Density diffusion with its cancellation rules (§2.7 table).
-            if ddt != 0 and not cancel:
-                if dim3:
-                    dot3 = drx * frx + dry * fry + drz * frz
-                else:
-                    dot3 = drx * frx + drz * frz
-                # A DBC neighbour cancels DDT 1 and 2; DDT 2/3 ignore floating neighbours.
-                cancel = boundp2 and ddt <= 2
-                if not boundp2:
-                    if ddt == 1:
-                        dl += molteni(rhoa, rhob, massb, dot3, rr2, eta2, cte[C_DDTKHCS0])
-                    elif not ftp2:
-                        dl += fourtakas(rhoa, rhob, massb, dot3, rr2, eta2, cte[C_DDTKHCS0], drz,
-                                        cte[C_DDTGZ], cte[C_RHO0], cte[C_INVGAMMA])
-            # Shifting sums (boundary neighbours with massbound and their own density).
-            if shift != 0:
-                scancel = scancel or (shift == 1 and (boundp2 or ftp2)) or \
-                    (shift == 2 and boundp2 and ptype[b] == TYPE_FIXED)
-                vb = massb / rhob
-                sgx += vb * frx
-                sgy += vb * fry
-                sgz += vb * frz
-                if dim3:
-                    sdiv -= vb * (drx * frx + dry * fry + drz * frz)
-                else:
-                    sdiv -= vb * (drx * frx + drz * frz)
-            # Viscosity and viscous dt term.
-            if dim3:
-                dot = drx * dvx + dry * dvy + drz * dvz
-            else:
-                dot = drx * dvx + drz * dvz
-            dot_rr2 = dot / (rr2 + eta2)
-            if dot_rr2 > visc:
-                visc = dot_rr2
-            alpha = cte[C_VISCOB] if boundp2 else cte[C_VISCO]
-            if visco_kind == VISCO_ARTIFICIAL:
-                pi_visc = artificial_coef(dot, dot_rr2, rhoa, rhob, alpha, cte[C_CS0], cte[C_H], massb)
-                acx -= pi_visc * frx
-                if dim3:
-                    acy -= pi_visc * fry
-                acz -= pi_visc * frz
-            else:
-                if dim3:
-                    dot3v = drx * frx + dry * fry + drz * frz
-                else:
-                    dot3v = drx * frx + drz * frz
-                if visco_kind == VISCO_LAMINARSPS:
-                    # Velocity gradient (-V_b v_ab (x) gradW) and SPS stress term m_b (tau_a+tau_b).gradW.
-                    volp2 = -massb / rhob
-                    dv = dvx * volp2
-                    gxx += dv * frx
-                    gxy += dv * fry
-                    gxz += dv * frz
-                    dv = dvy * volp2
-                    gxy += dv * frx
-                    gyy += dv * fry
-                    gyz += dv * frz
-                    dv = dvz * volp2
-                    gxz += dv * frx
-                    gyz += dv * fry
-                    gzz += dv * frz
-                    own = not (boundp2 or ftp2)
-                    txx = taua[0] + (tau[b, 0] if own else zero)
-                    txy = taua[1] + (tau[b, 1] if own else zero)
-                    txz = taua[2] + (tau[b, 2] if own else zero)
-                    tyy = taua[3] + (tau[b, 3] if own else zero)
-                    tyz = taua[4] + (tau[b, 4] if own else zero)
-                    tzz = taua[5] + (tau[b, 5] if own else zero)
-                    acx += massb * (txx * frx + txy * fry + txz * frz)
-                    acy += massb * (txy * frx + tyy * fry + tyz * frz)
-                    acz += massb * (txz * frx + tyz * fry + tzz * frz)
-                vtemp = laminar_coef(rr2, eta2, rhoa, rhob, alpha, dot3v, massb)
-                acx += vtemp * dvx
-                if dim3:
-                    acy += vtemp * dvy
-                acz += vtemp * dvz
-    return (acx, acy, acz, arp, dl, visc, cancel, sgx, sgy, sgz, sdiv, scancel,
+                acy += vtemp * dvy
+            acz += vtemp * dvz
+    return (acx, acy, acz, arp, dl, visc, ncancel, sgx, sgy, sgz, sdiv, nscancel,
             gxx, gxy, gxz, gyy, gyz, gzz)
 
 
-@njit(cache=True, error_model="numpy")
-def _bound_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pos, vel, rho, ptype, mass, cte, arp, visc,
-                 dim3, kernel, floating):
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+def _bound_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pk, cte, arp, visc, dim3, kernel, floating):
     """Continuity (§2.8) and viscous dt term of boundary particle a from fluid/floating b0..b1.
 
-    Returns the updated ``(rhodot, viscdt max)`` (float32).
+    Returns the updated ``(rhodot, viscdt max as float bits)``; masked whole blocks of :data:`VW`
+    candidates as in :func:`_fluid_range`.
     """
+    px, py, pz, vx, vy, vz, rho, press, mass, ptype, tau = pk
     fourh2 = cte[C_FOURH2]
     eta2 = cte[C_ETA2]
     zero = np.float32(0.0)
-    for b in range(b0, b1):
-        drx = np.float32(pax - pos[b, 0])
-        dry = np.float32(pay - pos[b, 1]) if dim3 else zero
-        drz = np.float32(paz - pos[b, 2])
+    # Unsigned indices: no negative-index wraparound, so the loads stay contiguous vector loads.
+    for b in range(np.uint64(b0), np.uint64(b0 + ((b1 - b0 + VW - 1) // VW) * VW)):
+        drx = np.float32(pax - px[b])
+        dry = np.float32(pay - py[b]) if dim3 else zero
+        drz = np.float32(paz - pz[b])
         if dim3:
             rr2 = drx * drx + dry * dry + drz * drz
         else:
             rr2 = drx * drx + drz * drz
-        if rr2 <= fourh2 and rr2 >= ALMOSTZERO:
-            fac = kernel_fac(rr2, cte, kernel)
-            frx = fac * drx
-            frz = fac * drz
-            massb = cte[C_MASSF]
-            if floating:
-                if ptype[b] == TYPE_FLOATING:
-                    massb = mass[b]
-            rhob = rho[b]
-            dvx = vax - vel[b, 0]
-            dvz = vaz - vel[b, 2]
-            if dim3:
-                fry = fac * dry
-                dvy = vay - vel[b, 1]
-                arp += massb * (dvx * frx + dvy * fry + dvz * frz) * (rhoa / rhob)
-                dot = drx * dvx + dry * dvy + drz * dvz
-            else:
-                arp += massb * (dvx * frx + dvz * frz) * (rhoa / rhob)
-                dot = drx * dvx + drz * dvz
-            dot_rr2 = dot / (rr2 + eta2)
-            if dot_rr2 > visc:
-                visc = dot_rr2
+        inside = (rr2 <= fourh2) & (rr2 >= ALMOSTZERO) & (b < np.uint64(b1))
+        drx = drx if inside else zero
+        dry = dry if inside else zero
+        drz = drz if inside else zero
+        rr2 = rr2 if inside else fourh2
+        fac = kernel_fac(rr2, cte, kernel)
+        frx = fac * drx
+        frz = fac * drz
+        massb = mass[b] if floating else cte[C_MASSF]
+        rhob = rho[b]
+        dvx = vax - vx[b]
+        dvz = vaz - vz[b]
+        if dim3:
+            fry = fac * dry
+            dvy = vay - vy[b]
+            arp += massb * (dvx * frx + dvy * fry + dvz * frz) * (rhoa / rhob)
+            dot = drx * dvx + dry * dvy + drz * dvz
+        else:
+            arp += massb * (dvx * frx + dvz * frz) * (rhoa / rhob)
+            dot = drx * dvx + drz * dvz
+        dot_rr2 = dot / (rr2 + eta2)
+        vbits = f32_bits(dot_rr2 if dot_rr2 > zero else zero)
+        visc = vbits if vbits > visc else visc
+    return arp, visc
+
+
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+def fluid_cells(begin, rng, ncx, ncy, qx, qy, qz, vax, vay, vaz, rhoa, pra, pk, cte, acc, taua, dim3, kernel,
+                visco_kind, ddt, floating, shift, boundp2):
+    """:func:`_fluid_range` over every x strip of the cells ``rng`` around point q (the particle
+    or one of its periodic images); ``begin`` is the boundary or the fluid begin table."""
+    x0, x1, y0, y1, z0, z1 = rng
+    if x0 <= x1:
+        for z in range(z0, z1 + 1):
+            for y in range(y0, y1 + 1):
+                base = ncx * (y + ncy * z)
+                acc = _fluid_range(begin[base + x0], begin[base + x1 + 1], qx, qy, qz, vax, vay, vaz, rhoa,
+                                   pra, pk, cte, acc, taua, dim3, kernel, visco_kind, ddt, floating, shift,
+                                   boundp2)
+    return acc
+
+
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+def bound_cells(begin, rng, ncx, ncy, qx, qy, qz, vax, vay, vaz, rhoa, pk, cte, arp, visc, dim3, kernel,
+                floating):
+    """:func:`_bound_range` over every x strip of the fluid cells ``rng`` around point q."""
+    x0, x1, y0, y1, z0, z1 = rng
+    if x0 <= x1:
+        for z in range(z0, z1 + 1):
+            for y in range(y0, y1 + 1):
+                base = ncx * (y + ncy * z)
+                arp, visc = _bound_range(begin[base + x0], begin[base + x1 + 1], qx, qy, qz, vax, vay, vaz,
+                                         rhoa, pk, cte, arp, visc, dim3, kernel, floating)
     return arp, visc
 
 
@@ -274,15 +400,17 @@ def make_passes(dim3: bool, kernel: int, visco_kind: int, ddt: int, floating: bo
                 periodic: bool = False):
     """Compiled ``(fluid_pass, bound_pass)`` for one feature set (built once, cached on disk).
 
-    ``fluid_pass(npb, npt, pos, vel, rho, press, ptype, mass, cell, beginb, beginf, ncx, ncy,
-    ncz, cte, ace, ar, viscdt, shiftacc, tau, gradvel)`` writes ``ace[a]``, ``ar[a]``, ``viscdt[a]`` and, with
-    shifting (mode 1-3), ``shiftacc[a]`` = (gradC, div r) or ``shiftacc[a, 0] = inf`` when
-    shifting is off for a, and with Laminar+SPS the velocity-gradient sums ``gradvel[a]``, for
-    ``a in [npb, npt)``; ``bound_pass(npb, pos, vel, rho, ptype, mass,
-    cell, beginf, ncx, ncy, ncz, cte, ar, viscdt)`` writes ``ar`` and ``viscdt`` of ``[0, npb)``.
-    ``cell`` holds the (cx, cy, cz) cell of every particle, ``beginb``/``beginf`` the first index
-    of every cell in the boundary / fluid block (length ncells+1, cell index ``cx + ncx*(cy + ncy*cz)``).
-    Summation grouping as DualSPHysics: ``ace = ff + fb``, ``rhodot = (ff + fb) + (Dff + Dfb)``.
+    Both read the neighbours from the packed pair data ``pk`` (:func:`new_pairdata`, filled by
+    :func:`pack_pairdata` from the particle arrays before every interaction).
+    ``fluid_pass(npb, npt, pk, cell, beginb, beginf, ncx, ncy, ncz, cte, ace, ar, viscdt, shiftacc,
+    gradvel)`` writes ``ace[a]``, ``ar[a]``, ``viscdt[a]`` and, with shifting (mode 1-3),
+    ``shiftacc[a]`` = (gradC, div r) or ``shiftacc[a, 0] = inf`` when shifting is off for a, and
+    with Laminar+SPS the velocity-gradient sums ``gradvel[a]``, for ``a in [npb, npt)``;
+    ``bound_pass(npb, pk, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt)`` writes ``ar`` and
+    ``viscdt`` of ``[0, npb)``.  ``cell`` holds the (cx, cy, cz) cell of every particle,
+    ``beginb``/``beginf`` the first index of every cell in the boundary / fluid block (length
+    ncells+1, cell index ``cx + ncx*(cy + ncy*cz)``).  Summation grouping as DualSPHysics:
+    ``ace = ff + fb``, ``rhodot = (ff + fb) + (Dff + Dfb)``.
 
     ``periodic=True`` (:mod:`solver.periodic`) compiles the variant with periodic images: both
     passes take three more arguments, ``shifts`` ((n, 3) float64 image offsets, the zero shift
@@ -292,103 +420,78 @@ def make_passes(dim3: bool, kernel: int, visco_kind: int, ddt: int, floating: bo
     """
     key = (bool(dim3), int(kernel), int(visco_kind), int(ddt), bool(floating), int(shift), bool(periodic))
     if key not in _PASS_CACHE:
-        fluid_pass, bound_pass = _build_passes(*key)
-        _PASS_CACHE[key] = (fluid_pass, bound_pass)
+        _PASS_CACHE[key] = _build_passes(*key)
     return _PASS_CACHE[key]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def image_cells(px, py, pz, mapmin, scell, ncx, ncy, ncz, dim3):
-    """Clipped cell ranges (x0, x1, y0, y1, z0, z1) around the point (px, py, pz) of an image."""
+def near_cells(px, py, pz, mapmin, scell, ncx, ncy, ncz, dim3):
+    """Clipped cell ranges (x0, x1, y0, y1, z0, z1) around the point (px, py, pz) (an image)."""
     cx = int(np.floor((px - mapmin[0]) / scell))
     cy = int(np.floor((py - mapmin[1]) / scell)) if dim3 else 0
     cz = int(np.floor((pz - mapmin[2]) / scell))
+    return cell_ranges(cx, cy, cz, ncx, ncy, ncz, dim3)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def cell_ranges(cx, cy, cz, ncx, ncy, ncz, dim3):
+    """The 3x3(x3) cells around cell (cx, cy, cz), clipped to the grid: (x0, x1, y0, y1, z0, z1)."""
     return (max(cx - 1, 0), min(cx + 1, ncx - 1), max(cy - 1, 0) if dim3 else 0,
             min(cy + 1, ncy - 1) if dim3 else 0, max(cz - 1, 0), min(cz + 1, ncz - 1))
 
 
 def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift, periodic):
-    @njit(cache=True, parallel=True, error_model="numpy")
-    def fluid_pass(npb, npt, pos, vel, rho, press, ptype, mass, cell, beginb, beginf, ncx, ncy, ncz,
-                   cte, ace, ar, viscdt, shiftacc, tau, gradvel, shifts, mapmin, scell):
+    @njit(cache=True, parallel=True, error_model="numpy", fastmath=FASTMATH)
+    def fluid_pass(npb, npt, pk, cell, beginb, beginf, ncx, ncy, ncz, cte, ace, ar, viscdt, shiftacc,
+                   gradvel, shifts, mapmin, scell):
+        px, py, pz, vx, vy, vz, rho, press, mass, ptype, tau = pk
         zero = np.float32(0.0)
+        izero = np.int32(0)
         nshift = shifts.shape[0] if periodic else 1
         for a in prange(npb, npt):
-            pax = pos[a, 0]
-            pay = pos[a, 1]
-            paz = pos[a, 2]
-            vax = vel[a, 0]
-            vay = vel[a, 1]
-            vaz = vel[a, 2]
+            pax = px[a]
+            pay = py[a]
+            paz = pz[a]
+            vax = vx[a]
+            vay = vy[a]
+            vaz = vz[a]
             rhoa = rho[a]
             pra = press[a]
-            cx = cell[a, 0]
-            cy = cell[a, 1]
-            cz = cell[a, 2]
-            x0 = max(cx - 1, 0)
-            x1 = min(cx + 1, ncx - 1)
-            y0 = max(cy - 1, 0) if dim3 else 0
-            y1 = min(cy + 1, ncy - 1) if dim3 else 0
-            z0 = max(cz - 1, 0)
-            z1 = min(cz + 1, ncz - 1)
-            # A floating particle never gets density diffusion.
-            cancel = floating and ptype[a] == TYPE_FLOATING
-            ff = (zero, zero, zero, zero, zero, zero, cancel, zero, zero, zero, zero, cancel,
+            rng = cell_ranges(cell[a, 0], cell[a, 1], cell[a, 2], ncx, ncy, ncz, dim3)
+            # A floating particle never gets density diffusion nor shifting.
+            own = np.int32(1) if (floating and ptype[a] == TYPE_FLOATING) else izero
+            ff = (zero, zero, zero, zero, zero, izero, own, zero, zero, zero, zero, own,
                   zero, zero, zero, zero, zero, zero)
             if visco_kind == VISCO_LAMINARSPS:
                 taua = (tau[a, 0], tau[a, 1], tau[a, 2], tau[a, 3], tau[a, 4], tau[a, 5])
             else:
                 taua = (zero, zero, zero, zero, zero, zero)
-            for z in range(z0, z1 + 1):
-                for y in range(y0, y1 + 1):
-                    base = ncx * (y + ncy * z)
-                    ff = _fluid_range(beginf[base + x0], beginf[base + x1 + 1], pax, pay, paz, vax, vay,
-                                      vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte, ff, taua, tau,
-                                      dim3, kernel, visco_kind, ddt, floating, shift, False)
-            if periodic:
+            ff = fluid_cells(beginf, rng, ncx, ncy, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte,
+                             ff, taua, dim3, kernel, visco_kind, ddt, floating, shift, False)
+            if periodic:   # compiled out otherwise (a constant of the closure)
                 for k in range(1, nshift):
-                    qx = pax - shifts[k, 0]
-                    qy = pay - shifts[k, 1]
-                    qz = paz - shifts[k, 2]
-                    i0, i1, j0, j1, k0, k1 = image_cells(qx, qy, qz, mapmin, scell, ncx, ncy, ncz, dim3)
-                    for z in range(k0, k1 + 1):
-                        for y in range(j0, j1 + 1):
-                            base = ncx * (y + ncy * z)
-                            if i0 <= i1:
-                                ff = _fluid_range(beginf[base + i0], beginf[base + i1 + 1], qx, qy, qz, vax,
-                                                  vay, vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte,
-                                                  ff, taua, tau, dim3, kernel, visco_kind, ddt, floating,
-                                                  shift, False)
-            fb = (zero, zero, zero, zero, zero, zero, ff[6], zero, zero, zero, zero, ff[11],
+                    qx, qy, qz = pax - shifts[k, 0], pay - shifts[k, 1], paz - shifts[k, 2]
+                    near = near_cells(qx, qy, qz, mapmin, scell, ncx, ncy, ncz, dim3)
+                    ff = fluid_cells(beginf, near, ncx, ncy, qx, qy, qz, vax, vay, vaz, rhoa, pra, pk, cte,
+                                     ff, taua, dim3, kernel, visco_kind, ddt, floating, shift, False)
+            fb = (zero, zero, zero, zero, zero, izero, ff[6], zero, zero, zero, zero, ff[11],
                   ff[12], ff[13], ff[14], ff[15], ff[16], ff[17])
-            for z in range(z0, z1 + 1):
-                for y in range(y0, y1 + 1):
-                    base = ncx * (y + ncy * z)
-                    fb = _fluid_range(beginb[base + x0], beginb[base + x1 + 1], pax, pay, paz, vax, vay,
-                                      vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte, fb, taua, tau,
-                                      dim3, kernel, visco_kind, ddt, floating, shift, True)
-            if periodic:
+            fb = fluid_cells(beginb, rng, ncx, ncy, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, fb,
+                             taua, dim3, kernel, visco_kind, ddt, floating, shift, True)
+            if periodic:   # compiled out otherwise (a constant of the closure)
                 for k in range(1, nshift):
-                    qx = pax - shifts[k, 0]
-                    qy = pay - shifts[k, 1]
-                    qz = paz - shifts[k, 2]
-                    i0, i1, j0, j1, k0, k1 = image_cells(qx, qy, qz, mapmin, scell, ncx, ncy, ncz, dim3)
-                    for z in range(k0, k1 + 1):
-                        for y in range(j0, j1 + 1):
-                            base = ncx * (y + ncy * z)
-                            if i0 <= i1:
-                                fb = _fluid_range(beginb[base + i0], beginb[base + i1 + 1], qx, qy, qz, vax,
-                                                  vay, vaz, rhoa, pra, pos, vel, rho, press, ptype, mass, cte,
-                                                  fb, taua, tau, dim3, kernel, visco_kind, ddt, floating,
-                                                  shift, True)
+                    qx, qy, qz = pax - shifts[k, 0], pay - shifts[k, 1], paz - shifts[k, 2]
+                    near = near_cells(qx, qy, qz, mapmin, scell, ncx, ncy, ncz, dim3)
+                    fb = fluid_cells(beginb, near, ncx, ncy, qx, qy, qz, vax, vay, vaz, rhoa, pra, pk, cte,
+                                     fb, taua, dim3, kernel, visco_kind, ddt, floating, shift, True)
             ace[a, 0] = ff[0] + fb[0]
             ace[a, 1] = (ff[1] + fb[1]) if dim3 else zero
             ace[a, 2] = ff[2] + fb[2]
             arp = ff[3] + fb[3]
-            if ddt != 0 and not fb[6]:
+            if ddt != 0 and fb[6] == 0:
                 arp += ff[4] + fb[4]
             ar[a] = arp
-            viscdt[a] = max(ff[5], fb[5])
+            viscdt[a] = bits_f32(max(ff[5], fb[5]))
             if visco_kind == VISCO_LAMINARSPS:
                 gradvel[a, 0] = fb[12]
                 gradvel[a, 1] = fb[13]
@@ -397,7 +500,7 @@ def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift, periodic):
                 gradvel[a, 4] = fb[16]
                 gradvel[a, 5] = fb[17]
             if shift != 0:
-                if fb[11]:
+                if fb[11] != 0:
                     shiftacc[a, 0] = np.inf
                 else:
                     shiftacc[a, 0] = ff[7] + fb[7]
@@ -405,61 +508,53 @@ def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift, periodic):
                     shiftacc[a, 2] = ff[9] + fb[9]
                     shiftacc[a, 3] = ff[10] + fb[10]
 
-    @njit(cache=True, parallel=True, error_model="numpy")
-    def bound_pass(npb, pos, vel, rho, ptype, mass, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt, shifts,
-                   mapmin, scell):
-        zero = np.float32(0.0)
+    @njit(cache=True, parallel=True, error_model="numpy", fastmath=FASTMATH)
+    def bound_pass(npb, pk, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt, shifts, mapmin, scell):
+        px, py, pz, vx, vy, vz, rho, press, mass, ptype, tau = pk
         nshift = shifts.shape[0] if periodic else 1
         for a in prange(npb):
-            cx = cell[a, 0]
-            cy = cell[a, 1]
-            cz = cell[a, 2]
-            x0 = max(cx - 1, 0)
-            x1 = min(cx + 1, ncx - 1)
-            y0 = max(cy - 1, 0) if dim3 else 0
-            y1 = min(cy + 1, ncy - 1) if dim3 else 0
-            arp = zero
-            visc = zero
-            for z in range(max(cz - 1, 0), min(cz + 1, ncz - 1) + 1):
-                for y in range(y0, y1 + 1):
-                    base = ncx * (y + ncy * z)
-                    arp, visc = _bound_range(beginf[base + x0], beginf[base + x1 + 1], pos[a, 0],
-                                             pos[a, 1], pos[a, 2], vel[a, 0], vel[a, 1], vel[a, 2],
-                                             rho[a], pos, vel, rho, ptype, mass, cte, arp, visc,
-                                             dim3, kernel, floating)
-            if periodic:
+            pax = px[a]
+            pay = py[a]
+            paz = pz[a]
+            rng = cell_ranges(cell[a, 0], cell[a, 1], cell[a, 2], ncx, ncy, ncz, dim3)
+            arp, visc = bound_cells(beginf, rng, ncx, ncy, pax, pay, paz, vx[a], vy[a], vz[a], rho[a], pk,
+                                    cte, np.float32(0.0), np.int32(0), dim3, kernel, floating)
+            if periodic:   # compiled out otherwise (a constant of the closure)
                 for k in range(1, nshift):
-                    qx = pos[a, 0] - shifts[k, 0]
-                    qy = pos[a, 1] - shifts[k, 1]
-                    qz = pos[a, 2] - shifts[k, 2]
-                    i0, i1, j0, j1, k0, k1 = image_cells(qx, qy, qz, mapmin, scell, ncx, ncy, ncz, dim3)
-                    for z in range(k0, k1 + 1):
-                        for y in range(j0, j1 + 1):
-                            base = ncx * (y + ncy * z)
-                            if i0 <= i1:
-                                arp, visc = _bound_range(beginf[base + i0], beginf[base + i1 + 1], qx, qy, qz,
-                                                         vel[a, 0], vel[a, 1], vel[a, 2], rho[a], pos, vel,
-                                                         rho, ptype, mass, cte, arp, visc, dim3, kernel,
-                                                         floating)
+                    qx, qy, qz = pax - shifts[k, 0], pay - shifts[k, 1], paz - shifts[k, 2]
+                    near = near_cells(qx, qy, qz, mapmin, scell, ncx, ncy, ncz, dim3)
+                    arp, visc = bound_cells(beginf, near, ncx, ncy, qx, qy, qz, vx[a], vy[a], vz[a], rho[a],
+                                            pk, cte, arp, visc, dim3, kernel, floating)
             ar[a] = arp
-            viscdt[a] = visc
+            viscdt[a] = bits_f32(visc)
 
     if periodic:
         return fluid_pass, bound_pass
 
     # Without periodicity: the ordinary signature; the image loops above are compiled out.
     @njit(cache=True, error_model="numpy")
-    def fluid_plain(npb, npt, pos, vel, rho, press, ptype, mass, cell, beginb, beginf, ncx, ncy, ncz,
-                    cte, ace, ar, viscdt, shiftacc, tau, gradvel):
-        fluid_pass(npb, npt, pos, vel, rho, press, ptype, mass, cell, beginb, beginf, ncx, ncy, ncz, cte,
-                   ace, ar, viscdt, shiftacc, tau, gradvel, np.zeros((1, 3)), np.zeros(3), 1.0)
-
-    @njit(cache=True, error_model="numpy")
-    def bound_plain(npb, pos, vel, rho, ptype, mass, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt):
-        bound_pass(npb, pos, vel, rho, ptype, mass, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt,
+    def fluid_plain(npb, npt, pk, cell, beginb, beginf, ncx, ncy, ncz, cte, ace, ar, viscdt, shiftacc,
+                    gradvel):
+        fluid_pass(npb, npt, pk, cell, beginb, beginf, ncx, ncy, ncz, cte, ace, ar, viscdt, shiftacc, gradvel,
                    np.zeros((1, 3)), np.zeros(3), 1.0)
 
+    @njit(cache=True, error_model="numpy")
+    def bound_plain(npb, pk, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt):
+        bound_pass(npb, pk, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt, np.zeros((1, 3)), np.zeros(3), 1.0)
+
     return fluid_plain, bound_plain
+
+
+def interact_state(passes, pk, st, npb: int, npt: int, grid, cte: np.ndarray, sps: bool = False,
+                   extra: tuple = ()) -> None:
+    """One force computation on a :class:`solver.state.ParticleState`: pack ``st`` into ``pk``
+    (:func:`pack_pairdata`), then the fluid and the bound pass of ``passes`` (:func:`make_passes`)
+    with the cells of ``grid``; ``extra`` = (shifts, mapmin, scell) for the periodic variant."""
+    fluid_pass, bound_pass = passes
+    pack_pairdata(npt, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, st.tau, sps, pk)
+    fluid_pass(npb, npt, pk, st.cell, grid.beginb, grid.beginf, grid.ncx, grid.ncy, grid.ncz, cte, st.ace,
+               st.ar, st.viscdt, st.shiftacc, st.gradvel, *extra)
+    bound_pass(npb, pk, st.cell, grid.beginf, grid.ncx, grid.ncy, grid.ncz, cte, st.ar, st.viscdt, *extra)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

@@ -17,7 +17,8 @@ from dsph.errors import DsphError
 from solver import integrators as integ
 from solver.config import RunConfig
 from solver.eos import compute_pressure
-from solver.interaction import C_RHO0, compute_sps_tau, make_passes, pack_constants
+from solver.interaction import (C_RHO0, compute_sps_tau, interact_state, make_passes, new_pairdata,
+                                pack_constants)
 from solver.neighbours import CellGrid, cell_domain
 from solver.periodic import wrap_positions
 from solver.shifting import compute_shift
@@ -117,6 +118,7 @@ class Simulation:
             st.vel_m1[:] = st.vel
             st.rho_m1[:] = st.rho
         self.state = st
+        self.pairdata = new_pairdata(n)
         self.grid = CellGrid(cfg.mapmin, cfg.mapmax, cfg.scell, cfg.dim3)
         self.cte = pack_constants(h=cfg.h, kernel=self.kernel, dim3=self.dim3, cs0=cfg.cs0,
                                   visco=float(p["Visco"]), visco_bound_factor=float(p["ViscoBoundFactor"]),
@@ -217,14 +219,9 @@ class Simulation:
         compute_pressure(st.rho, npt, cte[C_RHO0], np.float32(self.cfg.b), np.float32(self.cfg.gamma),
                          st.press)
         velmax = max_norm(st.vel, 0 if self.dt_all else npb, npt)
-        fluid_pass, bound_pass = self.passes
         g = self.grid
         per = () if self.periodic is None else (self.periodic.shifts, g.mapmin, g.scell)
-        fluid_pass(npb, npt, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, st.cell, g.beginb,
-                   g.beginf, g.ncx, g.ncy, g.ncz, cte, st.ace, st.ar, st.viscdt, st.shiftacc, st.tau,
-                   st.gradvel, *per)
-        bound_pass(npb, st.pos, st.vel, st.rho, st.ptype, st.mass, st.cell, g.beginf, g.ncx, g.ncy,
-                   g.ncz, cte, st.ar, st.viscdt, *per)
+        interact_state(self.passes, self.pairdata, st, npb, npt, g, cte, self.visco_kind == 2, per)
         if self.visco_kind == 2:
             compute_sps_tau(npb, npt, st.gradvel, st.rho, st.ptype, self.sps_smag, self.sps_blin, st.tau)
         acemax = max_norm(st.ace, npb, npt)

@@ -7,6 +7,7 @@ floating and fluid particles mixed, each block sorted by cell; excluded particle
 from __future__ import annotations
 
 import numpy as np
+from numba import njit, prange
 
 #: Arrays reordered at every division, with dtype and trailing shape.
 BASE_ARRAYS = {"idp": (np.uint32, ()), "pos": (np.float64, (3,)), "vel": (np.float32, (3,)),
@@ -46,14 +47,49 @@ class ParticleState:
             spec.update(SPS_ARRAYS)
         for name, (dtype, shape) in spec.items():
             setattr(self, name, np.zeros((n, *shape), dtype=dtype))
+        self._scratch: dict = {}
 
     def reorder(self, perm: np.ndarray, n: int) -> None:
-        """Gather the first ``n`` entries of every sorted array by ``perm[:n]``."""
-        idx = perm[:n]
+        """Gather the first ``n`` entries of every sorted array by ``perm[:n]``.
+
+        Only the span between the first and the last moved entry is gathered (particles keep
+        their order within a cell, so most steps move few of them)."""
+        i0, i1 = moved_span(perm, n)
+        if i0 >= i1:
+            return
         for name in self.sorted_names:
             a = getattr(self, name)
-            a[:n] = a[idx]
+            rows = a.reshape(a.shape[0], -1)
+            tmp = self._scratch.get(rows.dtype.str + str(rows.shape[1]))
+            if tmp is None:
+                tmp = self._scratch[rows.dtype.str + str(rows.shape[1])] = np.empty_like(rows)
+            gather_rows(rows, perm, i0, i1, tmp)
 
     def view(self, name: str) -> np.ndarray:
         """The live part ``[0, np)`` of array ``name``."""
         return getattr(self, name)[:self.np]
+
+
+@njit(cache=True)
+def moved_span(perm: np.ndarray, n: int) -> tuple:
+    """``(i0, i1)``: ``perm[i] == i`` outside ``[i0, i1)`` (``i0 == i1`` when nothing moves)."""
+    i0 = 0
+    while i0 < n and perm[i0] == i0:
+        i0 += 1
+    i1 = n
+    while i1 > i0 and perm[i1 - 1] == i1 - 1:
+        i1 -= 1
+    return i0, i1
+
+
+@njit(cache=True, parallel=True)
+def gather_rows(a: np.ndarray, perm: np.ndarray, i0: int, i1: int, tmp: np.ndarray) -> None:
+    """``a[i] = a[perm[i]]`` for ``i in [i0, i1)`` (rows of a 2-D view), through ``tmp``."""
+    k = a.shape[1]
+    for i in prange(i0, i1):
+        src = perm[i]
+        for j in range(k):
+            tmp[i, j] = a[src, j]
+    for i in prange(i0, i1):
+        for j in range(k):
+            a[i, j] = tmp[i, j]

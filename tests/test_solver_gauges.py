@@ -28,9 +28,8 @@ def test_force_gauge_is_minus_the_force_on_the_fluid():
     ace_all = st.ace[npb:n].astype(np.float64).copy()
     empty = np.zeros_like(g.beginb)  # no boundary cells: fluid-fluid contributions only
     fluid_pass, _ = sim.passes
-    fluid_pass(npb, n, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, st.cell, empty, g.beginf,
-               g.ncx, g.ncy, g.ncz, sim.cte, st.ace, st.ar, st.viscdt, st.shiftacc,
-               st.tau, st.gradvel)
+    fluid_pass(npb, n, sim.pairdata, st.cell, empty, g.beginf, g.ncx, g.ncy, g.ncz, sim.cte, st.ace, st.ar,
+               st.viscdt, st.shiftacc, st.gradvel)   # sim.pairdata: packed by sim.interact()
     on_fluid = cfg.massfluid * (ace_all - st.ace[npb:n]).sum(axis=0)
     sel = np.arange(npb)
     out = np.zeros((npb, 3), np.float32)

@@ -11,7 +11,7 @@ import pytest
 
 from dsph.errors import DsphError
 from solver.eos import compute_pressure
-from solver.interaction import make_passes, pack_constants
+from solver.interaction import interact_state, make_passes, new_pairdata, pack_constants
 from solver.neighbours import CellGrid
 from solver.periodic import Periodicity, wrap_positions
 from solver.state import ParticleState
@@ -41,13 +41,9 @@ def run_passes(pos, vel, rho, ptype, mapmin, mapmax, periodic=None, visco_kind=1
     cte = pack_constants(h=H, kernel=2, dim3=False, cs0=CS0, visco=0.05, visco_bound_factor=1.0,
                          ddt_value=0.1, gz=-9.81, b=B, rho0=RHO0, gamma=GAMMA, massfluid=MF, massbound=MF)
     compute_pressure(st.rho, n, np.float32(RHO0), np.float32(B), np.float32(GAMMA), st.press)
-    fluid_pass, bound_pass = make_passes(False, 2, visco_kind, ddt, False, 0, periodic is not None)
     extra = () if periodic is None else (periodic.shifts, grid.mapmin, grid.scell)
-    fluid_pass(npb, n, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, st.cell, grid.beginb, grid.beginf,
-               grid.ncx, grid.ncy, grid.ncz, cte, st.ace, st.ar, st.viscdt, st.shiftacc, st.tau, st.gradvel,
-               *extra)
-    bound_pass(npb, st.pos, st.vel, st.rho, st.ptype, st.mass, st.cell, grid.beginf, grid.ncx, grid.ncy,
-               grid.ncz, cte, st.ar, st.viscdt, *extra)
+    passes = make_passes(False, 2, visco_kind, ddt, False, 0, periodic is not None)
+    interact_state(passes, new_pairdata(n), st, npb, n, grid, cte, extra=extra)
     back = np.argsort(st.idp)
     return st.ace[back].astype(float), st.ar[back].astype(float)
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from solver.eos import compute_pressure
-from solver.interaction import make_passes, pack_constants
+from solver.interaction import interact_state, make_passes, new_pairdata, pack_constants
 from solver.neighbours import CellGrid
 from solver.state import ParticleState
 
@@ -46,12 +46,8 @@ def setup(pos, vel, rho, ptype, *, visco_kind=1, visco=0.1, ddt=0, ddt_value=0.1
                          ddt_value=ddt_value, gz=-9.81, b=B, rho0=RHO0, gamma=GAMMA, massfluid=MF,
                          massbound=MF)
     compute_pressure(st.rho, n, np.float32(RHO0), np.float32(B), np.float32(GAMMA), st.press)
-    fluid_pass, bound_pass = make_passes(dim3, kernel, visco_kind, ddt, False, shift)
-    fluid_pass(npb, n, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, st.cell, grid.beginb, grid.beginf,
-               grid.ncx, grid.ncy, grid.ncz, cte, st.ace, st.ar, st.viscdt, st.shiftacc,
-               st.tau, st.gradvel)
-    bound_pass(npb, st.pos, st.vel, st.rho, st.ptype, st.mass, st.cell, grid.beginf, grid.ncx, grid.ncy,
-               grid.ncz, cte, st.ar, st.viscdt)
+    passes = make_passes(dim3, kernel, visco_kind, ddt, False, shift)
+    interact_state(passes, new_pairdata(n), st, npb, n, grid, cte, sps=visco_kind == 2)
     back = np.argsort(st.idp)        # results in input order
     if shiftacc is not None:
         shiftacc[:] = st.shiftacc[back]

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from solver.interaction import make_passes, pack_constants
+from solver.interaction import make_passes, new_pairdata, pack_constants, pack_pairdata
 from solver.neighbours import CellGrid
 from solver.state import ParticleState
 
@@ -70,7 +70,9 @@ def run_passes(ptype, rho, vel, *, visco=0.1, vbf=1.0, ddt=0, ddt_value=0.1):
     cte = pack_constants(h=H, kernel=2, dim3=False, cs0=CS0, visco=visco, visco_bound_factor=vbf,
                          ddt_value=ddt_value, gz=GZ, b=B, rho0=RHO0, gamma=GAMMA, massfluid=MF, massbound=MB)
     values = {name: getattr(st, name) for name in vars(st)}
-    values.update(npb=npb, npt=n, beginb=grid.beginb, beginf=grid.beginf, ncx=grid.ncx, ncy=grid.ncy,
+    pk = new_pairdata(n)
+    pack_pairdata(n, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, st.tau, False, pk)
+    values.update(pk=pk, npb=npb, npt=n, beginb=grid.beginb, beginf=grid.beginf, ncx=grid.ncx, ncy=grid.ncy,
                   ncz=grid.ncz, cte=cte)
     for kernel in make_passes(False, 2, 1, ddt, False):
         call_by_name(kernel, values)
