@@ -33,14 +33,15 @@ from numba import njit, prange, types
 from numba.extending import intrinsic
 
 from dsph.kernels import KernelConstants, cubic_fac, cubic_tensil, wendland_fac
-from solver.density_diffusion import fourtakas, molteni
+from solver.density_diffusion import fourtakas, molteni, root_series
 from solver.viscosity import artificial_coef, laminar_coef
 
 # Indices into the float32 constant array.
 C_H, C_FOURH2, C_ETA2, C_KA, C_KB, C_KC, C_KD, C_KE, C_KF = range(9)
 C_CS0, C_VISCO, C_VISCOB, C_DDTKHCS0, C_DDTGZ, C_RHO0, C_INVGAMMA = range(9, 16)
 C_MASSF, C_MASSB, C_MASSF12 = range(16, 19)
-N_CONSTANTS = 19
+C_ROOT1, C_ROOT2, C_ROOT3, C_ROOT4 = range(19, 23)   # series of (1+u)^(1/gamma), solver.density_diffusion
+N_CONSTANTS = 23
 
 KERNEL_CUBIC, KERNEL_WENDLAND = 1, 2
 VISCO_ARTIFICIAL, VISCO_LAMINARSPS, VISCO_LAMINAR = 1, 2, 3
@@ -85,6 +86,7 @@ def pack_constants(*, h: float, kernel: int, dim3: bool, cs0: float, visco: floa
     c[C_MASSF] = massfluid
     c[C_MASSB] = massbound
     c[C_MASSF12] = np.float32(massfluid) * np.float32(1.2)
+    c[C_ROOT1:C_ROOT4 + 1] = root_series(gamma)
     return c
 
 
@@ -171,7 +173,7 @@ def pack_pairdata(n, pos, vel, rho, press, ptype, mass, tau, sps, pk):
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, acc, taua, dim3, kernel,
-                 visco_kind, ddt, floating, shift, boundp2):
+                 visco_kind, ddt, ddt_series, floating, shift, boundp2):
     """Sum the contributions of particles ``b0..b1`` (one contiguous cell strip) on particle a.
 
     ``acc`` = (ace.x, ace.y, ace.z, rhodot, ddt sum, viscdt max (float bits, :func:`f32_bits`),
@@ -253,8 +255,9 @@ def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, acc, 
             elif ddt == 1:
                 dl += molteni(rhoa, rhob, massb, dot3, rr2, eta2, cte[C_DDTKHCS0])
             else:
-                dd = fourtakas(rhoa, rhob, massb, dot3, rr2, eta2, cte[C_DDTKHCS0], drz,
-                               cte[C_DDTGZ], cte[C_RHO0], cte[C_INVGAMMA])
+                dd = fourtakas(rhoa, rhob, massb, dot3, rr2, eta2, cte[C_DDTKHCS0], drz, cte[C_DDTGZ],
+                               cte[C_RHO0], cte[C_INVGAMMA],
+                               (cte[C_ROOT1], cte[C_ROOT2], cte[C_ROOT3], cte[C_ROOT4]), ddt_series)
                 dl += zero if ftp2 else dd
         # Shifting sums (boundary neighbours with massbound and their own density).
         if shift != 0:
@@ -365,7 +368,7 @@ def _bound_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pk, cte, arp, visc,
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def fluid_cells(begin, rng, ncx, ncy, qx, qy, qz, vax, vay, vaz, rhoa, pra, pk, cte, acc, taua, dim3, kernel,
-                visco_kind, ddt, floating, shift, boundp2):
+                visco_kind, ddt, ddt_series, floating, shift, boundp2):
     """:func:`_fluid_range` over every x strip of the cells ``rng`` around point q (the particle
     or one of its periodic images); ``begin`` is the boundary or the fluid begin table."""
     x0, x1, y0, y1, z0, z1 = rng
@@ -374,8 +377,8 @@ def fluid_cells(begin, rng, ncx, ncy, qx, qy, qz, vax, vay, vaz, rhoa, pra, pk, 
             for y in range(y0, y1 + 1):
                 base = ncx * (y + ncy * z)
                 acc = _fluid_range(begin[base + x0], begin[base + x1 + 1], qx, qy, qz, vax, vay, vaz, rhoa,
-                                   pra, pk, cte, acc, taua, dim3, kernel, visco_kind, ddt, floating, shift,
-                                   boundp2)
+                                   pra, pk, cte, acc, taua, dim3, kernel, visco_kind, ddt, ddt_series,
+                                   floating, shift, boundp2)
     return acc
 
 
@@ -397,8 +400,12 @@ _PASS_CACHE: dict = {}
 
 
 def make_passes(dim3: bool, kernel: int, visco_kind: int, ddt: int, floating: bool, shift: int = 0,
-                periodic: bool = False):
+                periodic: bool = False, ddt_series: bool = True):
     """Compiled ``(fluid_pass, bound_pass)`` for one feature set (built once, cached on disk).
+
+    ``ddt_series``: DDT 2/3 take the root of :func:`solver.density_diffusion.fourtakas` from its
+    series (vectorises) rather than ``powf``; the caller checks it is exact for the case
+    (:func:`solver.density_diffusion.series_is_exact`).
 
     Both read the neighbours from the packed pair data ``pk`` (:func:`new_pairdata`, filled by
     :func:`pack_pairdata` from the particle arrays before every interaction).
@@ -418,7 +425,8 @@ def make_passes(dim3: bool, kernel: int, visco_kind: int, ddt: int, floating: bo
     every further shift ``s`` are summed in the cells around that point.  The non-periodic
     variant compiles those loops out (no per-pair cost).
     """
-    key = (bool(dim3), int(kernel), int(visco_kind), int(ddt), bool(floating), int(shift), bool(periodic))
+    key = (bool(dim3), int(kernel), int(visco_kind), int(ddt), bool(floating), int(shift), bool(periodic),
+           bool(ddt_series) and ddt in (2, 3))
     if key not in _PASS_CACHE:
         _PASS_CACHE[key] = _build_passes(*key)
     return _PASS_CACHE[key]
@@ -440,7 +448,7 @@ def cell_ranges(cx, cy, cz, ncx, ncy, ncz, dim3):
             min(cy + 1, ncy - 1) if dim3 else 0, max(cz - 1, 0), min(cz + 1, ncz - 1))
 
 
-def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift, periodic):
+def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift, periodic, ddt_series):
     @njit(cache=True, parallel=True, error_model="numpy", fastmath=FASTMATH)
     def fluid_pass(npb, npt, pk, cell, beginb, beginf, ncx, ncy, ncz, cte, ace, ar, viscdt, shiftacc,
                    gradvel, shifts, mapmin, scell):
@@ -467,23 +475,25 @@ def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift, periodic):
             else:
                 taua = (zero, zero, zero, zero, zero, zero)
             ff = fluid_cells(beginf, rng, ncx, ncy, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte,
-                             ff, taua, dim3, kernel, visco_kind, ddt, floating, shift, False)
+                             ff, taua, dim3, kernel, visco_kind, ddt, ddt_series, floating, shift, False)
             if periodic:   # compiled out otherwise (a constant of the closure)
                 for k in range(1, nshift):
                     qx, qy, qz = pax - shifts[k, 0], pay - shifts[k, 1], paz - shifts[k, 2]
                     near = near_cells(qx, qy, qz, mapmin, scell, ncx, ncy, ncz, dim3)
                     ff = fluid_cells(beginf, near, ncx, ncy, qx, qy, qz, vax, vay, vaz, rhoa, pra, pk, cte,
-                                     ff, taua, dim3, kernel, visco_kind, ddt, floating, shift, False)
+                                     ff, taua, dim3, kernel, visco_kind, ddt, ddt_series, floating, shift,
+                                     False)
             fb = (zero, zero, zero, zero, zero, izero, ff[6], zero, zero, zero, zero, ff[11],
                   ff[12], ff[13], ff[14], ff[15], ff[16], ff[17])
             fb = fluid_cells(beginb, rng, ncx, ncy, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, fb,
-                             taua, dim3, kernel, visco_kind, ddt, floating, shift, True)
+                             taua, dim3, kernel, visco_kind, ddt, ddt_series, floating, shift, True)
             if periodic:   # compiled out otherwise (a constant of the closure)
                 for k in range(1, nshift):
                     qx, qy, qz = pax - shifts[k, 0], pay - shifts[k, 1], paz - shifts[k, 2]
                     near = near_cells(qx, qy, qz, mapmin, scell, ncx, ncy, ncz, dim3)
                     fb = fluid_cells(beginb, near, ncx, ncy, qx, qy, qz, vax, vay, vaz, rhoa, pra, pk, cte,
-                                     fb, taua, dim3, kernel, visco_kind, ddt, floating, shift, True)
+                                     fb, taua, dim3, kernel, visco_kind, ddt, ddt_series, floating, shift,
+                                     True)
             ace[a, 0] = ff[0] + fb[0]
             ace[a, 1] = (ff[1] + fb[1]) if dim3 else zero
             ace[a, 2] = ff[2] + fb[2]

@@ -17,7 +17,8 @@ from dsph.errors import DsphError
 from solver import integrators as integ
 from solver.config import RunConfig
 from solver.eos import compute_pressure
-from solver.interaction import (C_RHO0, compute_sps_tau, interact_state, make_passes, new_pairdata,
+from solver.density_diffusion import series_is_exact
+from solver.interaction import (C_DDTGZ, C_RHO0, compute_sps_tau, interact_state, make_passes, new_pairdata,
                                 pack_constants)
 from solver.neighbours import CellGrid, cell_domain
 from solver.periodic import wrap_positions
@@ -150,8 +151,9 @@ class Simulation:
     def compile(self) -> float:
         """Build (or load from the numba cache) the interaction kernels; returns seconds."""
         t0 = _time.perf_counter()
+        series = series_is_exact(self.cfg.gamma, float(self.cte[C_DDTGZ]), self.cfg.h)
         self.passes = make_passes(self.dim3, self.kernel, self.visco_kind, self.ddt, self.floating,
-                                  self.shifting, self.periodic is not None)
+                                  self.shifting, self.periodic is not None, series)
         self.divide()
         try:
             self.interact()
