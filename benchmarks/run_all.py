@@ -12,7 +12,7 @@ and the boundary pass, two interactions per symplectic step).
 On a shared machine the wall-clock rates fall with the other load; the rate per CPU second
 (process CPU time of the run, all threads) is printed too.
 
-Usage: ``python benchmarks/run_all.py [--cases 2d20k,2d80k,2d300k,3d100k] [--threads 1,2]
+Usage: ``python benchmarks/run_all.py [--cases 2d20k,2d80k,2d300k,3d100k,2d80k-ddt2] [--threads 1,2]
 [--steps N] [--workdir DIR]``.  The machine is shared: report the load printed at the start.
 """
 from __future__ import annotations
@@ -64,8 +64,16 @@ def dambreak_def(dp: float, dim3: bool) -> str:
 """
 
 
-CASES = {"2d20k": (0.01, False, 400), "2d80k": (0.005, False, 150), "2d300k": (0.0025, False, 40),
-         "3d100k": (0.0125, True, 40)}
+#: name: (dp, 3-D, steps, extra solver options).  The 2-D step counts are those of the reference
+#: runs in perf-reference.md (throughput falls as the dam break develops: compare the same window);
+#: "2d80k-ddt2" is the same case with Fourtakas DDT (the study's setting; DualSPHysics 0.75 M/s on 1 thread).
+CASES = {"2d20k": (0.01, False, 940, ()), "2d80k": (0.005, False, 374, ()),
+         "2d300k": (0.0025, False, 185, ()), "3d100k": (0.0105, True, 40, ()),
+         "2d80k-ddt2": (0.005, False, 374, ("-ddt:2",))}
+
+
+#: DualSPHysics 5.4 CPU on the same cases, M particle-steps/s with 1 and 2 threads (perf-reference.md).
+REFERENCE = {"2d20k": (0.98, 1.79), "2d80k": (0.98, 1.78), "2d300k": (1.01, 2.01), "2d80k-ddt2": (0.75, None)}
 
 
 def count_pairs(pos: np.ndarray, ptype: np.ndarray, h: float, dim3: bool) -> int:
@@ -102,7 +110,7 @@ def _count(pos, ptype, c, nc, order, begin, h, dim3):
 
 
 def run_case(name: str, workdir: Path, threads: list[int], steps: int | None) -> list[str]:
-    dp, dim3, nsteps = CASES[name]
+    dp, dim3, nsteps, extra = CASES[name]
     nsteps = steps or nsteps
     d = workdir / name
     d.mkdir(parents=True, exist_ok=True)
@@ -113,7 +121,7 @@ def run_case(name: str, workdir: Path, threads: list[int], steps: int | None) ->
     for nt in threads:
         out = d / f"out_{nt}"
         rc = solver_main([str(d / "Case"), str(out), f"-ompthreads:{nt}", f"-nsteps:{nsteps}", "-sv:none",
-                          "-svres:0"])
+                          "-svres:0", *extra])
         if rc != 0:
             raise SystemExit(f"solver failed on {name} (exit {rc})")
         text = (out / "Run.out").read_text()
@@ -123,10 +131,13 @@ def run_case(name: str, workdir: Path, threads: list[int], steps: int | None) ->
         npart = _int(re.search(r"Particles of simulation \(initial\): ([0-9,]+)", text))
         nst = _int(re.search(r"Steps of simulation\.*: ([0-9,]+)", text))
         pairs = count_pairs(*_initial_state(d), dim3)
-        rows.append(f"{name:7s} {nt:2d} thr  {npart:8,d} particles  {nst:5d} steps  {sim:8.2f} s "
+        ref = REFERENCE.get(name, (None, None))[min(nt, 2) - 1]
+        ratio = f"  = {npart * nst / sim / 1e6 / ref:4.2f} x DualSPHysics ({ref} M)" if ref else ""
+        rows.append(f"{name:10s} {nt:2d} thr  {npart:8,d} particles  {nst:5d} steps  {sim:8.2f} s "
                     f"(compile {comp:5.2f} s)  {npart * nst / sim / 1e6:6.3f} M particle-steps/s  "
                     f"{2 * pairs * nst / sim / 1e6:7.1f} M pair interactions/s  "
-                    f"[CPU time {cpu:7.2f} s: {npart * nst / cpu / 1e6:6.3f} M particle-steps per CPU-s]")
+                    f"[CPU time {cpu:7.2f} s: {npart * nst / cpu / 1e6:6.3f} M particle-steps per CPU-s]"
+                    + ratio)
         print(rows[-1], flush=True)
     return rows
 

@@ -172,6 +172,23 @@ def pack_pairdata(n, pos, vel, rho, press, ptype, mass, tau, sps, pk):
 
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+def _candidate(b, b1, pax, pay, paz, px, py, pz, fourh2, dim3):
+    """``(r_ab, r^2, inside)`` of candidate b in float32; outside the support (or past the strip end
+    ``b1``) ``r = 0`` and ``r^2 = 4h^2``, which makes every pair term exactly zero."""
+    zero = np.float32(0.0)
+    drx = np.float32(pax - px[b])
+    dry = np.float32(pay - py[b]) if dim3 else zero
+    drz = np.float32(paz - pz[b])
+    if dim3:
+        rr2 = drx * drx + dry * dry + drz * drz
+    else:
+        rr2 = drx * drx + drz * drz
+    inside = (rr2 <= fourh2) & (rr2 >= ALMOSTZERO) & (b < np.uint64(b1))
+    return (drx if inside else zero, dry if inside else zero, drz if inside else zero,
+            rr2 if inside else fourh2, inside)
+
+
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, acc, taua, dim3, kernel,
                  visco_kind, ddt, ddt_series, floating, shift, boundp2):
     """Sum the contributions of particles ``b0..b1`` (one contiguous cell strip) on particle a.
@@ -200,18 +217,7 @@ def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, acc, 
     acx, acy, acz, arp, dl, visc, ncancel, sgx, sgy, sgz, sdiv, nscancel, gxx, gxy, gxz, gyy, gyz, gzz = acc
     # Unsigned indices: no negative-index wraparound, so the loads stay contiguous vector loads.
     for b in range(np.uint64(b0), np.uint64(b0 + ((b1 - b0 + VW - 1) // VW) * VW)):
-        drx = np.float32(pax - px[b])
-        dry = np.float32(pay - py[b]) if dim3 else zero
-        drz = np.float32(paz - pz[b])
-        if dim3:
-            rr2 = drx * drx + dry * dry + drz * drz
-        else:
-            rr2 = drx * drx + drz * drz
-        inside = (rr2 <= fourh2) & (rr2 >= ALMOSTZERO) & (b < np.uint64(b1))
-        drx = drx if inside else zero
-        dry = dry if inside else zero
-        drz = drz if inside else zero
-        rr2 = rr2 if inside else fourh2
+        drx, dry, drz, rr2, inside = _candidate(b, b1, pax, pay, paz, px, py, pz, fourh2, dim3)
         fac = kernel_fac(rr2, cte, kernel)
         frx = fac * drx
         fry = fac * dry
@@ -333,18 +339,7 @@ def _bound_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pk, cte, arp, visc,
     zero = np.float32(0.0)
     # Unsigned indices: no negative-index wraparound, so the loads stay contiguous vector loads.
     for b in range(np.uint64(b0), np.uint64(b0 + ((b1 - b0 + VW - 1) // VW) * VW)):
-        drx = np.float32(pax - px[b])
-        dry = np.float32(pay - py[b]) if dim3 else zero
-        drz = np.float32(paz - pz[b])
-        if dim3:
-            rr2 = drx * drx + dry * dry + drz * drz
-        else:
-            rr2 = drx * drx + drz * drz
-        inside = (rr2 <= fourh2) & (rr2 >= ALMOSTZERO) & (b < np.uint64(b1))
-        drx = drx if inside else zero
-        dry = dry if inside else zero
-        drz = drz if inside else zero
-        rr2 = rr2 if inside else fourh2
+        drx, dry, drz, rr2, inside = _candidate(b, b1, pax, pay, paz, px, py, pz, fourh2, dim3)
         fac = kernel_fac(rr2, cte, kernel)
         frx = fac * drx
         frz = fac * drz
@@ -366,6 +361,29 @@ def _bound_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pk, cte, arp, visc,
     return arp, visc
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def strip_reach(cte):
+    """Half-width in x of the candidate range of a strip: 2h, widened by 1e-5 so that no pair the
+    float32 support test keeps is trimmed."""
+    return np.sqrt(np.float64(cte[C_FOURH2])) * 1.00001
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def trimmed_strip(begin, c0, c1, px, qx, reach):
+    """Particle range of the cells ``c0..c1`` of one row (each cell sorted by x,
+    :func:`solver.neighbours.sort_cells_by_x`) without the particles of the first cell left of
+    ``qx - reach`` and those of the last cell right of ``qx + reach``."""
+    b0 = begin[c0]
+    e0 = begin[c0 + 1]
+    while b0 < e0 and px[b0] < qx - reach:
+        b0 += 1
+    b1 = begin[c1 + 1]
+    e1 = begin[c1]
+    while b1 > e1 and px[b1 - 1] > qx + reach:
+        b1 -= 1
+    return b0, max(b1, b0)
+
+
 @njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def fluid_cells(begin, rng, ncx, ncy, qx, qy, qz, vax, vay, vaz, rhoa, pra, pk, cte, acc, taua, dim3, kernel,
                 visco_kind, ddt, ddt_series, floating, shift, boundp2):
@@ -373,10 +391,12 @@ def fluid_cells(begin, rng, ncx, ncy, qx, qy, qz, vax, vay, vaz, rhoa, pra, pk, 
     or one of its periodic images); ``begin`` is the boundary or the fluid begin table."""
     x0, x1, y0, y1, z0, z1 = rng
     if x0 <= x1:
+        reach = strip_reach(cte)
         for z in range(z0, z1 + 1):
             for y in range(y0, y1 + 1):
                 base = ncx * (y + ncy * z)
-                acc = _fluid_range(begin[base + x0], begin[base + x1 + 1], qx, qy, qz, vax, vay, vaz, rhoa,
+                b0, b1 = trimmed_strip(begin, base + x0, base + x1, pk[0], qx, reach)
+                acc = _fluid_range(b0, b1, qx, qy, qz, vax, vay, vaz, rhoa,
                                    pra, pk, cte, acc, taua, dim3, kernel, visco_kind, ddt, ddt_series,
                                    floating, shift, boundp2)
     return acc
@@ -388,10 +408,12 @@ def bound_cells(begin, rng, ncx, ncy, qx, qy, qz, vax, vay, vaz, rhoa, pk, cte, 
     """:func:`_bound_range` over every x strip of the fluid cells ``rng`` around point q."""
     x0, x1, y0, y1, z0, z1 = rng
     if x0 <= x1:
+        reach = strip_reach(cte)
         for z in range(z0, z1 + 1):
             for y in range(y0, y1 + 1):
                 base = ncx * (y + ncy * z)
-                arp, visc = _bound_range(begin[base + x0], begin[base + x1 + 1], qx, qy, qz, vax, vay, vaz,
+                b0, b1 = trimmed_strip(begin, base + x0, base + x1, pk[0], qx, reach)
+                arp, visc = _bound_range(b0, b1, qx, qy, qz, vax, vay, vaz,
                                          rhoa, pk, cte, arp, visc, dim3, kernel, floating)
     return arp, visc
 

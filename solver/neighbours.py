@@ -37,23 +37,23 @@ def cell_domain(npb: int, npt: int, cell: np.ndarray) -> np.ndarray:
     b/f are the boundary / fluid-block cell extents.  Gives the "Cells" column of Run.out and
     the DomainMin/DomainMax of the Part files.
     """
+    lo = np.full((2, 3), 1 << 30, dtype=np.int64)   # rows: boundary, fluid block
+    hi = np.full((2, 3), -1, dtype=np.int64)
+    for p in range(npt):
+        r = 0 if p < npb else 1
+        for ax in range(3):
+            c = cell[p, ax]
+            if c < lo[r, ax]:
+                lo[r, ax] = c
+            if c > hi[r, ax]:
+                hi[r, ax] = c
     out = np.zeros((3, 2), dtype=np.int64)
     for ax in range(3):
-        bmin = 1 << 30
-        bmax = -1
-        fmin = 1 << 30
-        fmax = -1
-        for p in range(npb):
-            bmin = min(bmin, cell[p, ax])
-            bmax = max(bmax, cell[p, ax])
-        for p in range(npb, npt):
-            fmin = min(fmin, cell[p, ax])
-            fmax = max(fmax, cell[p, ax])
-        if fmax < 0:
-            out[ax, 0], out[ax, 1] = bmin, bmax
+        if hi[1, ax] < 0:
+            out[ax, 0], out[ax, 1] = lo[0, ax], hi[0, ax]
         else:
-            out[ax, 0] = max(min(bmin, fmin), fmin - 1)
-            out[ax, 1] = min(max(bmax, fmax), fmax + 1)
+            out[ax, 0] = max(min(lo[0, ax], lo[1, ax]), lo[1, ax] - 1)
+            out[ax, 1] = min(max(hi[0, ax], hi[1, ax]), hi[1, ax] + 1)
     return out
 
 
@@ -102,6 +102,27 @@ def counting_sort(npb: int, npt: int, cell: np.ndarray, outcode: np.ndarray, ncx
     return nout
 
 
+@njit(cache=True, parallel=True, error_model="numpy")
+def sort_cells_by_x(perm: np.ndarray, begin: np.ndarray, pos: np.ndarray) -> None:
+    """Order the particles of every cell by x (stable insertion sort of ``perm`` within each cell
+    of the begin table; the previous order is nearly sorted, so this is about one pass).
+
+    With x-sorted cells the neighbours of a particle in a row of three cells are one contiguous
+    range trimmed to [x - 2h, x + 2h] at both ends (:func:`solver.interaction.fluid_cells`):
+    a third fewer candidates than the whole cells.
+    """
+    for c in prange(begin.shape[0] - 1):
+        lo = begin[c]
+        for i in range(lo + 1, begin[c + 1]):
+            q = perm[i]
+            x = pos[q, 0]
+            j = i - 1
+            while j >= lo and pos[perm[j], 0] > x:
+                perm[j + 1] = perm[j]
+                j -= 1
+            perm[j + 1] = q
+
+
 class CellGrid:
     """The map grid of cells of size Scell over the simulation domain.
 
@@ -133,5 +154,8 @@ class CellGrid:
         ``beginb`` / ``beginf`` are valid (``cell`` must be gathered too).
         """
         compute_cells(pos, npt, self.mapmin, self.scell, self.ncx, self.ncy, self.ncz, cell)
-        return counting_sort(npb, npt, cell, outcode, self.ncx, self.ncy, self.ncz, perm,
+        nout = counting_sort(npb, npt, cell, outcode, self.ncx, self.ncy, self.ncz, perm,
                              self.beginb, self.beginf)
+        sort_cells_by_x(perm, self.beginb, pos)
+        sort_cells_by_x(perm, self.beginf, pos)
+        return nout

@@ -14,28 +14,41 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 
-@njit(cache=True, error_model="numpy")
+#: The maxima are taken over this many fixed slices in parallel, then over the slices (a maximum
+#: does not depend on the order, so neither on the thread count).
+NSLICE = 64
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
 def max_norm(v: np.ndarray, i0: int, i1: int) -> float:
     """max over rows ``i0..i1`` of the Euclidean norm of ``v`` (float32 squares, as DualSPHysics)."""
-    m = np.float32(0.0)
-    for p in range(i0, i1):
-        s = v[p, 0] * v[p, 0] + v[p, 1] * v[p, 1] + v[p, 2] * v[p, 2]
-        if s > m:
-            m = s
-    return math.sqrt(m)
+    part = np.zeros(NSLICE, dtype=np.float32)
+    n = i1 - i0
+    for k in prange(NSLICE):
+        m = np.float32(0.0)
+        for p in range(i0 + n * k // NSLICE, i0 + n * (k + 1) // NSLICE):
+            s = v[p, 0] * v[p, 0] + v[p, 1] * v[p, 1] + v[p, 2] * v[p, 2]
+            if s > m:
+                m = s
+        part[k] = m
+    return math.sqrt(part.max())
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, parallel=True, error_model="numpy")
 def max_value(v: np.ndarray, i0: int, i1: int) -> float:
     """max(0, max v[i0:i1]) (signed maximum starting from 0)."""
-    m = np.float32(0.0)
-    for p in range(i0, i1):
-        if v[p] > m:
-            m = v[p]
-    return m
+    part = np.zeros(NSLICE, dtype=v.dtype)
+    n = i1 - i0
+    for k in prange(NSLICE):
+        m = part[k]
+        for p in range(i0 + n * k // NSLICE, i0 + n * (k + 1) // NSLICE):
+            if v[p] > m:
+                m = v[p]
+        part[k] = m
+    return part.max()
 
 
 class TimeStep:

@@ -30,6 +30,18 @@ def run_case(tmp_path, name, *opts):
     return case_dir
 
 
+def cell_order(part):
+    """The particles of a Part file as (cell, id) in file order, the cells of side 2h from the map
+    minimum; within a cell the ids are sorted, so this is the order of the cells and their contents."""
+    h = part.head
+    c = np.floor((part.pos - np.array(h.map_pos_min)) / (2 * h.h)).astype(np.int64)
+    key = c[:, 0] + 100000 * c[:, 2]
+    change = np.r_[True, key[1:] != key[:-1]]
+    run = np.cumsum(change)
+    order = np.lexsort((part.idp, run))
+    return np.stack([key[order], part.idp[order].astype(np.int64)])
+
+
 def compare_part(ours, ref, pos_tol):
     assert ours.np == ref.np
     assert ours.step == ref.step
@@ -47,9 +59,10 @@ def test_dambreak_first_part_matches_dualsphysics(tmp_path):
     ref = read_part(ref_dir / "data" / "Part_0001.bi4")
     ours = read_part(out / "data" / "Part_0001.bi4")
     compare_part(ours, ref, 1e-5)
-    # Same cell order as DualSPHysics (stable counting sort with the boundary "ignore" box).
-    np.testing.assert_array_equal(read_part(out / "data" / "Part_0000.bi4").idp,
-                                  read_part(ref_dir / "data" / "Part_0000.bi4").idp)
+    # Same cell order as DualSPHysics (stable counting sort with the boundary "ignore" box); within
+    # a cell pydsph orders by x (solver.neighbours.sort_cells_by_x), DualSPHysics keeps id order.
+    p0, r0 = read_part(out / "data" / "Part_0000.bi4"), read_part(ref_dir / "data" / "Part_0000.bi4")
+    assert np.array_equal(cell_order(p0), cell_order(r0))
     # The 27 particles excluded (all by position) are the real run's.
     ref_out = read_part_out(ref_dir / "data" / "PartOut_000.obi4").parts[0]
     our_out = read_part_out(out / "data" / "PartOut_000.obi4").parts[0]
