@@ -8,7 +8,7 @@ cylinder added to its Case.xml) and ``cylinder_fall_2d`` (floating cylinder mk 6
 rows (our PART 0 holds the same state as the real solver's), and the file layouts of the fixtures.
 """
 from __future__ import annotations
-
+import re
 import shutil
 import subprocess
 import sys
@@ -145,7 +145,11 @@ def test_computeforces_cylinder_with_cs(entry, tmp_path):
     assert lines[0] == ("Part;Time [s];Np;ForceFluid.x [N/m];ForceFluid.y [N/m];ForceFluid.z [N/m];"
                         "ForceFluid [N/m];Cs [-];vt/r [-]")
     real = (TOOLS / "ForceCylinder.csv").read_bytes().decode().splitlines()
-    assert lines[1] == real[1] + ";  0.000000000000E+00; -4.999999745619E-01"
+    # part 0 as the real ComputeForces writes it, then C_S = 0 and vt/r = -v t0/r with the geometric
+    # contact t0 = 0.05 m / 5 m/s (float32 positions: to 1e-6)
+    head, cs, vtr = lines[1].rsplit(";", 2)
+    assert head == real[1] and cs == "  0.000000000000E+00"
+    assert re.fullmatch(r" -?\d\.\d{12}E[+-]\d\d", vtr) and abs(float(vtr) + 0.5) < 1e-6
     df = pd.read_csv(out, sep=";")
     assert len(df) == NPARTS and (df["Np"] == 349).all()
     # no fluid within 2h of the cylinder before contact: zero force, zero Cs
