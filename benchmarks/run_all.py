@@ -13,12 +13,17 @@ On a shared machine the wall-clock rates fall with the other load; the rate per 
 (process CPU time of the run, all threads) is printed too.
 
 Usage: ``python benchmarks/run_all.py [--cases 2d20k,2d80k,2d300k,3d100k,2d80k-ddt2] [--threads 1,2]
-[--steps N] [--workdir DIR]``.  The machine is shared: report the load printed at the start.
+[--steps N] [--workdir DIR] [--profile]``.  The machine is shared: report the load printed at the
+start.  ``--profile`` runs each solver call under cProfile and prints where the time goes (each
+compiled kernel is one entry: the share of the force passes against sort, integration and output).
 """
 from __future__ import annotations
 
 import argparse
+import cProfile
+import io
 import os
+import pstats
 import re
 import tempfile
 import time
@@ -109,7 +114,8 @@ def _count(pos, ptype, c, nc, order, begin, h, dim3):
     return total
 
 
-def run_case(name: str, workdir: Path, threads: list[int], steps: int | None) -> list[str]:
+def run_case(name: str, workdir: Path, threads: list[int], steps: int | None,
+             profile: bool = False) -> list[str]:
     dp, dim3, nsteps, extra = CASES[name]
     nsteps = steps or nsteps
     d = workdir / name
@@ -120,8 +126,9 @@ def run_case(name: str, workdir: Path, threads: list[int], steps: int | None) ->
     rows = []
     for nt in threads:
         out = d / f"out_{nt}"
-        rc = solver_main([str(d / "Case"), str(out), f"-ompthreads:{nt}", f"-nsteps:{nsteps}", "-sv:none",
-                          "-svres:0", *extra])
+        args = [str(d / "Case"), str(out), f"-ompthreads:{nt}", f"-nsteps:{nsteps}", "-sv:none",
+                "-svres:0", *extra]
+        rc = _profiled(solver_main, args) if profile else solver_main(args)
         if rc != 0:
             raise SystemExit(f"solver failed on {name} (exit {rc})")
         text = (out / "Run.out").read_text()
@@ -142,6 +149,17 @@ def run_case(name: str, workdir: Path, threads: list[int], steps: int | None) ->
     return rows
 
 
+def _profiled(fn, args) -> int:
+    """Run ``fn(args)`` under cProfile; print the 15 entries of most own time (compile included:
+    run twice to see a cached run)."""
+    prof = cProfile.Profile()
+    rc = prof.runcall(fn, args)
+    buf = io.StringIO()
+    pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(15)
+    print(buf.getvalue(), flush=True)
+    return rc
+
+
 def _int(m: re.Match) -> int:
     return int(m.group(1).replace(",", ""))
 
@@ -159,13 +177,14 @@ def main() -> None:
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--steps", type=int, default=None)
     ap.add_argument("--workdir", default=None)
+    ap.add_argument("--profile", action="store_true", help="print a cProfile summary of each run")
     a = ap.parse_args()
     work = Path(a.workdir) if a.workdir else Path(tempfile.mkdtemp(prefix="pydsph_bench_"))
     load = os.getloadavg()
     print(f"pydsph solver benchmark  {time.strftime('%Y-%m-%d %H:%M:%S')}  load average "
           f"{load[0]:.2f} {load[1]:.2f} {load[2]:.2f}  (cpu count {os.cpu_count()})  work dir {work}")
     for name in a.cases.split(","):
-        run_case(name, work, [int(t) for t in a.threads.split(",")], a.steps)
+        run_case(name, work, [int(t) for t in a.threads.split(",")], a.steps, a.profile)
 
 
 if __name__ == "__main__":
