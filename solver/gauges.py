@@ -207,10 +207,11 @@ class GaugeSystem:
         for el in node:
             if not isinstance(el.tag, str) or el.tag == "default" or not _flag(el):
                 continue
+            if el.tag == "mesh":
+                # A run without the gauge the case asks for would look complete: refuse instead.
+                raise DsphError("gauge <mesh> is not supported yet (velocity, swl, maxz, force are)",
+                                file=file, line=el.sourceline, element=el.tag)
             if el.tag not in HEADERS:
-                if el.tag == "mesh":
-                    self.warnings.append(f"gauge <mesh> '{el.get('name')}' is not supported and is ignored")
-                    continue
                 raise DsphError(f"unknown gauge <{el.tag}> (velocity, swl, maxz, force, mesh)", file=file,
                                 line=el.sourceline, element=el.tag)
             name = el.get("name") or f"{el.tag}{len(self.gauges)}"

@@ -53,6 +53,19 @@ def test_bad_or_unsupported_option_is_one_line(dambreak, capsys, opt, msg):
     assert len(err) == 1 and err[0].startswith("dualsphysics: ") and msg in err[0]
 
 
+@pytest.mark.parametrize("gauge, msg", [("mesh", "gauge <mesh> is not supported yet"),
+                                         ("probe", "unknown gauge <probe>")])
+def test_unsupported_gauge_is_refused(dambreak, capsys, gauge, msg):
+    """A gauge the solver cannot compute stops the run before it starts (no run without it)."""
+    xml = dambreak / "Case.xml"
+    text = xml.read_text()
+    xml.write_text(text.replace("</gauges>", f'<{gauge} name="g" /></gauges>', 1))
+    assert main([str(dambreak / "Case"), str(dambreak / "out"), "-nsteps:2"]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "Case.xml:" in err[0] and msg in err[0], err
+    assert not (dambreak / "out" / "data" / "Part_0000.bi4").exists()
+
+
 def test_help_and_python_m():
     r = subprocess.run([sys.executable, "-m", "solver", "-h"], capture_output=True, text=True, cwd=REPO,
                        timeout=120)
