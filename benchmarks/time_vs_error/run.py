@@ -19,7 +19,7 @@ Every run lives in ``<workdir>/<case>/<variant>_dp<dp>/`` and leaves ``result.js
 (gencase, solver, post tool) is not redone, and a run with a good result not at all (``--redo``
 forces both; ``--recheck`` computes the errors of finished runs again). The table of every result
 found is written to ``results.csv`` / ``results.md`` and the figure to ``time_vs_error.png`` beside
-this script.
+this script (with ``--workdir``, into that folder: the committed tables are not replaced).
 
 Usage::
 
@@ -47,6 +47,8 @@ sys.path.insert(0, str(HERE.parents[1]))
 from benchmarks.time_vs_error import pipeline  # noqa: E402
 from dsph.atomic import atomic_path, write_text  # noqa: E402
 from examples.common import analysis, setvars  # noqa: E402
+
+DEFAULT_WORKDIR = pipeline.REPO / "build" / "time_vs_error"
 
 EXAMPLES = pipeline.REPO / "examples"
 PERF_REFERENCE = pipeline.SHARED / "perf-reference.md"
@@ -248,8 +250,8 @@ def reference_front(case: Case) -> pd.DataFrame:
     return df
 
 
-def write_table(rows: list[dict]) -> pd.DataFrame:
-    """results.csv (every column) and results.md (the columns a reader compares) beside this script."""
+def write_table(rows: list[dict], dest: Path) -> pd.DataFrame:
+    """results.csv (every column) and results.md (the columns a reader compares) in ``dest``."""
     df = pd.DataFrame(rows)
     # variants in the order of VARIANTS, each from coarse to fine
     df["_v"] = [list(VARIANTS).index(v) for v in df["variant"]]
@@ -260,7 +262,7 @@ def write_table(rows: list[dict]) -> pd.DataFrame:
         if case.errors[0] in df:
             df.loc[sel, "order"] = observed_orders(df[sel], case.errors[0])
     df["particle_steps_per_s"] = df["np"] * df["steps"] / df["tsim_s"]
-    with atomic_path(HERE / "results.csv") as tmp:
+    with atomic_path(dest / "results.csv") as tmp:
         df.to_csv(tmp, index=False, float_format="%.6g")
     lines = []
     for case in CASES.values():
@@ -277,7 +279,7 @@ def write_table(rows: list[dict]) -> pd.DataFrame:
         lines += ["", "DualSPHysics 5.4 (perf-reference.md, 2 threads, quiet machine): "
                   + ", ".join(f"dp {r.dp:g}: {r.tsim_s:g} s, {case.errors[0]} {r.error:.3g}"
                               for r in ref.itertuples()), ""]
-    write_text(HERE / "results.md", "\n".join(lines) + "\n")
+    write_text(dest / "results.md", "\n".join(lines) + "\n")
     return df
 
 
@@ -289,8 +291,9 @@ def _fmt(v) -> str:
     return str(v)
 
 
-def draw(df: pd.DataFrame) -> None:
-    """Log-log run time against error per case, each variant a line, DualSPHysics's front beside."""
+def draw(df: pd.DataFrame, dest: Path) -> None:
+    """``dest``/time_vs_error.png: log-log run time against error per case, each variant a line,
+    DualSPHysics's front beside."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -321,7 +324,7 @@ def draw(df: pd.DataFrame) -> None:
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
     fig.tight_layout()
-    with atomic_path(HERE / "time_vs_error.png") as tmp:
+    with atomic_path(dest / "time_vs_error.png") as tmp:
         fig.savefig(tmp, dpi=120, format="png")
     plt.close(fig)
 
@@ -333,7 +336,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--variants", default=",".join(VARIANTS))
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--timeout", type=float, default=3600, help="wall-clock limit of each step [s]")
-    ap.add_argument("--workdir", type=Path, default=pipeline.REPO / "build" / "time_vs_error")
+    ap.add_argument("--workdir", type=Path, default=DEFAULT_WORKDIR)
     ap.add_argument("--redo", action="store_true", help="run again even where a result exists")
     ap.add_argument("--recheck", action="store_true",
                     help="examine the finished runs again (new checks), without rerunning their steps")
@@ -350,8 +353,10 @@ def main(argv: list[str] | None = None) -> int:
                           f"{r.get('tsim_s', math.nan):.1f} s, {CASES[name].errors[0]} "
                           f"{r.get(CASES[name].errors[0], math.nan):.4g}", flush=True)
     rows = [json.loads(f.read_text()) for f in sorted(a.workdir.glob("*/*/result.json"))]
+    # the committed tables summarise the default work folder; another folder keeps its own
+    dest = HERE if a.workdir == DEFAULT_WORKDIR else a.workdir
     if rows:
-        draw(write_table(rows))
+        draw(write_table(rows, dest), dest)
     return 0
 
 
