@@ -207,12 +207,10 @@ class GaugeSystem:
         for el in node:
             if not isinstance(el.tag, str) or el.tag == "default" or not _flag(el):
                 continue
-            if el.tag == "mesh":
-                # A run without the gauge the case asks for would look complete: refuse instead.
-                raise DsphError("gauge <mesh> is not supported yet (velocity, swl, maxz, force are)",
-                                file=file, line=el.sourceline, element=el.tag)
             if el.tag not in HEADERS:
-                raise DsphError(f"unknown gauge <{el.tag}> (velocity, swl, maxz, force, mesh)", file=file,
+                # a run without a gauge the case asks for would look complete: refuse it
+                what = "is not supported yet" if el.tag == "mesh" else "is unknown"
+                raise DsphError(f"gauge <{el.tag}> {what} (supported: {', '.join(HEADERS)})", file=file,
                                 line=el.sourceline, element=el.tag)
             name = el.get("name") or f"{el.tag}{len(self.gauges)}"
 

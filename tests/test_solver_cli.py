@@ -54,7 +54,7 @@ def test_bad_or_unsupported_option_is_one_line(dambreak, capsys, opt, msg):
 
 
 @pytest.mark.parametrize("gauge, msg", [("mesh", "gauge <mesh> is not supported yet"),
-                                         ("probe", "unknown gauge <probe>")])
+                                         ("probe", "gauge <probe> is unknown")])
 def test_unsupported_gauge_is_refused(dambreak, capsys, gauge, msg):
     """A gauge the solver cannot compute stops the run before it starts (no run without it)."""
     xml = dambreak / "Case.xml"

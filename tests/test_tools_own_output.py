@@ -8,6 +8,7 @@ cylinder added to its Case.xml) and ``cylinder_fall_2d`` (floating cylinder mk 6
 rows (our PART 0 holds the same state as the real solver's), and the file layouts of the fixtures.
 """
 from __future__ import annotations
+
 import re
 import shutil
 import subprocess
