@@ -28,9 +28,10 @@ def _time_max(case_xml) -> float:
 
 
 @pytest.mark.slow
-# H/dp = 40: at H/dp = 16 (``still_water``) the pressure extrapolated to the bottom is 2.0-3.2 % high
-# (the free-surface layer carries ~190 Pa), so the 2 % criterion is checked at the deeper resolution
-@pytest.mark.parametrize("name", ["still_water_deep", "still_water_deep_verlet"])
+# the pressure is read at the water's bottom, dp/2 above the wall row: at the wall row (z = 0) the
+# depth is H + dp/2, 3.1 % of H at H/dp 16 (``bottom_pressure_ratio_z0``, reported, not asserted)
+@pytest.mark.parametrize("name", ["still_water", "still_water_verlet", "still_water_deep",
+                                  "still_water_deep_verlet"])
 def test_still_water_stays_still_for_10_s(name, tmp_path):
     row = stress.run_one(RUNS[name], tmp_path, threads=2, redo=True)
     assert row["status"] == "ok"

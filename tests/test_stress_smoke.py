@@ -71,3 +71,21 @@ def test_reference_front_is_read_from_perf_reference(name):
     assert len(front) >= 2 and all(f"| {dp:g} |" in text for dp in front["dp"])
     assert (np.diff(front["tsim_s"]) > 0).all() and (np.diff(front["error"]) < 0).all()
     assert (front["error"] < 2).all() and (front["error"] > 0).all()
+
+
+def test_still_water_bottom_pressure_is_read_at_the_waters_bottom(tmp_path):
+    """On GenCase's hydrostatic state p = rho0 g (hswl - z) (hswl = H): rho0 g H at the wall row z = 0,
+    rho0 g (H - dp/2) at the water's bottom dp/2 above it, where a settled tank carries rho0 g H."""
+    from benchmarks.stress import run as stress
+    from dsph.files import read_case_bi4
+    from examples.common import casedata, setvars
+
+    setvars.set_vars(stress.STILL, tmp_path / "StillWater2D_Def.xml", {})
+    res = pipeline.run_steps([("gencase", [pipeline.tool("gencase"), str(tmp_path / "StillWater2D_Def"),
+                                           str(tmp_path / "Case"), "-dp:0.025"])], tmp_path, 120)
+    assert res.ok, res.failure
+    c = casedata.read_case_xml(tmp_path / "Case.xml")
+    state = read_case_bi4(tmp_path / "Case.bi4")
+    r = stress.bottom_pressure_ratios(c, state, state)
+    assert abs(r["bottom_pressure_ratio0"]) < 1e-3 and abs(r["bottom_pressure_ratio_z0"]) < 1e-3
+    assert r["bottom_pressure_ratio"] == pytest.approx(-0.025 / 2 / c["depth"], abs=1e-3)

@@ -129,17 +129,48 @@ def last_part_state(folder: Path) -> dict[str, float]:
     return out
 
 
+def bottom_pressure_ratios(c: dict, first, last) -> dict[str, float]:
+    r"""Fluid pressure at the bottom of the still-water tank against :math:`\rho_0 g H`.
+
+    ``c`` is the case (``casedata.read_case_xml``), ``first`` / ``last`` the initial and the final
+    part. From a least-squares line p(z) through the fluid of the middle half of the tank below its
+    top two rows; pressure by Tait, :math:`p = B((\rho/\rho_0)^\gamma - 1)` (solver-numerics.md):
+
+    * ``bottom_pressure_ratio``: the last part's line at the water's bottom / rho0 g H - 1. The
+      water's bottom is the lower edge of GenCase's fluid, its lowest row of ``first`` - dp/2 (dp/2
+      above the wall row: H/dp rows of dp fill the depth H), as tests/test_validation_hydrostatic.py
+      reads it;
+    * ``bottom_pressure_ratio_z0``: the same line at z = 0, the wall row, where the depth is
+      H + dp/2 (3.1 % more at H/dp 16);
+    * ``bottom_pressure_ratio0``: the line of ``first`` at z = 0 / rho0 g H - 1 (hswl = H), against
+      GenCase's hydrostatic initial state p = rho0 g (hswl - z) (gencase-xml.md 2.2): a check of the
+      measure itself.
+    """
+    g, depth, length, dp = abs(c["gravity_z"]), c["depth"], c["tankL"], c["dp"]
+
+    def line(d) -> np.ndarray:
+        fluid = d.ptype == 3
+        x, z = d.pos[fluid, 0], d.pos[fluid, 2]
+        sel = (np.abs(x - length / 2) < length / 4) & (z < depth - 1.5 * dp)
+        p = c["b"] * ((d.rhop[fluid][sel].astype(float) / c["rhop0"]) ** c["gamma"] - 1.0)
+        return np.polyfit(z[sel], p, 1)
+
+    def ratio(fit: np.ndarray, z: float) -> float:
+        return float(np.polyval(fit, z) / (c["rhop0"] * g * depth) - 1.0)
+
+    z_bottom = float(first.pos[first.ptype == 3, 2].min()) - dp / 2
+    last_fit = line(last)
+    return {"bottom_pressure_ratio0": ratio(line(first), 0.0), "bottom_pressure_ratio": ratio(last_fit, z_bottom),
+            "bottom_pressure_ratio_z0": ratio(last_fit, 0.0)}
+
+
 def still_water_checks(folder: Path) -> dict[str, float]:
     r"""The still-water checks on every Part file after t = 0.
 
     * ``speed_ratio``: largest fluid speed of the parts of the second half of the run (the settled
       state, after the start-up transient of DBC) / :math:`\sqrt{g H}` (must stay below 2 %);
       ``speed_ratio_all`` the same over all parts after t = 0, ``speed_ratio_last`` of the last;
-    * ``bottom_pressure_ratio``: pressure at z = 0 / :math:`\rho_0 g H` - 1 (within 2 %) in the last part,
-      from a least-squares line p(z) through the fluid of the middle half of the tank below its top
-      two rows; pressure by Tait, :math:`p = B((\rho/\rho_0)^\gamma - 1)` (solver-numerics.md);
-      ``bottom_pressure_ratio0`` is the same of Part_0000 (GenCase's hydrostatic initial state, a
-      check of the measure itself);
+    * ``bottom_pressure_ratio``, ``…_z0``, ``…0``: :func:`bottom_pressure_ratios` (within 2 %);
     * ``wall_load_ratio``: vertical force of the fluid on the tank (ComputeForces, last part) / weight
       of the fluid particles (N_fluid * massfluid * g) - 1 (within 2 %): the static balance itself,
       which the extrapolated pressure above mixes with the free-surface layer's offset;
@@ -148,16 +179,8 @@ def still_water_checks(folder: Path) -> dict[str, float]:
     from dsph.files import read_part
 
     c = casedata.read_case_xml(folder / "Case.xml")
-    g, depth, length, dp = abs(c["gravity_z"]), c["depth"], c["tankL"], c["dp"]
+    g, depth = abs(c["gravity_z"]), c["depth"]
     parts = sorted((folder / "data").glob("Part_*.bi4"))
-
-    def bottom_ratio(d) -> float:
-        fluid = d.ptype == 3
-        x, z = d.pos[fluid, 0], d.pos[fluid, 2]
-        sel = (np.abs(x - length / 2) < length / 4) & (z < depth - 1.5 * dp)
-        p = c["b"] * ((d.rhop[fluid][sel].astype(float) / c["rhop0"]) ** c["gamma"] - 1.0)
-        slope, p0 = np.polyfit(z[sel], p, 1)
-        return float(p0 / (c["rhop0"] * g * depth) - 1.0)
 
     times, speeds = [], []
     for part in parts[1:]:
@@ -170,8 +193,7 @@ def still_water_checks(folder: Path) -> dict[str, float]:
     out = {"speed_ratio": float(speeds[settled].max()) if settled.any() else math.nan,
            "speed_ratio_all": float(speeds.max()) if speeds.size else math.nan,
            "speed_ratio_last": float(speeds[-1]) if speeds.size else math.nan,
-           "bottom_pressure_ratio0": bottom_ratio(first), "bottom_pressure_ratio": bottom_ratio(last),
-           "final_time_s": last.time}
+           **bottom_pressure_ratios(c, first, last), "final_time_s": last.time}
     force = casedata.read_dsph_csv(folder / "csv" / "ForceTank.csv")
     weight = (c["np"] - c["nb"]) * c["massfluid"] * g
     out["wall_load_ratio"] = float(abs(force["ForceFluid.z"].iloc[-1]) / weight - 1.0)
@@ -255,7 +277,7 @@ def _dtmin_hits(run_out: Path) -> float:
 COLUMNS = ["name", "meaning", "dp", "options", "np", "steps", "physical_time_s", "tsim_s", "threads",
            "load_before", "status", "parts_out", "dtmin_hits", "nonfinite_outputs", "fluid_vmax",
            "fluid_rho_min", "fluid_rho_max", "speed_ratio_all", "speed_ratio", "bottom_pressure_ratio0",
-           "bottom_pressure_ratio", "wall_load_ratio", "still_water_pass", "disk_MB"]
+           "bottom_pressure_ratio", "bottom_pressure_ratio_z0", "wall_load_ratio", "still_water_pass", "disk_MB"]
 
 
 def write_table(rows: list[dict], dest: Path) -> pd.DataFrame:
