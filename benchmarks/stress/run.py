@@ -160,7 +160,8 @@ def bottom_pressure_ratios(c: dict, first, last) -> dict[str, float]:
 
     z_bottom = float(first.pos[first.ptype == 3, 2].min()) - dp / 2
     last_fit = line(last)
-    return {"bottom_pressure_ratio0": ratio(line(first), 0.0), "bottom_pressure_ratio": ratio(last_fit, z_bottom),
+    return {"bottom_pressure_ratio0": ratio(line(first), 0.0),
+            "bottom_pressure_ratio": ratio(last_fit, z_bottom),
             "bottom_pressure_ratio_z0": ratio(last_fit, 0.0)}
 
 
@@ -277,7 +278,8 @@ def _dtmin_hits(run_out: Path) -> float:
 COLUMNS = ["name", "meaning", "dp", "options", "np", "steps", "physical_time_s", "tsim_s", "threads",
            "load_before", "status", "parts_out", "dtmin_hits", "nonfinite_outputs", "fluid_vmax",
            "fluid_rho_min", "fluid_rho_max", "speed_ratio_all", "speed_ratio", "bottom_pressure_ratio0",
-           "bottom_pressure_ratio", "bottom_pressure_ratio_z0", "wall_load_ratio", "still_water_pass", "disk_MB"]
+           "bottom_pressure_ratio", "bottom_pressure_ratio_z0", "wall_load_ratio", "still_water_pass",
+           "disk_MB"]
 
 
 def write_table(rows: list[dict], dest: Path) -> pd.DataFrame:
