@@ -89,3 +89,17 @@ def test_still_water_bottom_pressure_is_read_at_the_waters_bottom(tmp_path):
     r = stress.bottom_pressure_ratios(c, state, state)
     assert abs(r["bottom_pressure_ratio0"]) < 1e-3 and abs(r["bottom_pressure_ratio_z0"]) < 1e-3
     assert r["bottom_pressure_ratio"] == pytest.approx(-0.025 / 2 / c["depth"], abs=1e-3)
+
+
+def test_time_vs_error_table_and_figure_carry_the_machine_note(tmp_path):
+    rows = [{"case": "cylinder", "variant": v, "dp": dp, "np": 1000, "steps": 100, "tsim_s": t,
+             "threads": 1, "status": "ok", "mean_dev_cw": e}
+            for v, dp, t, e in [("default", 0.02, 1.0, 2.0), ("default", 0.01, 4.0, 1.0),
+                                ("cubic", 0.02, 1.1, 1.5)]]
+    note = "times from a machine 4.9x slower than quiet"
+    df = run.write_table(rows, tmp_path, note)
+    run.draw(df, tmp_path, note)
+    md = (tmp_path / "results.md").read_text().splitlines()
+    assert md[0] == note and any(line.startswith("| default | 0.01 | 1000 |") for line in md)
+    assert df.loc[(df["variant"] == "default") & (df["dp"] == 0.01), "order"].item() == pytest.approx(1.0)
+    assert (tmp_path / "time_vs_error.png").stat().st_size > 10_000

@@ -250,8 +250,9 @@ def reference_front(case: Case) -> pd.DataFrame:
     return df
 
 
-def write_table(rows: list[dict], dest: Path) -> pd.DataFrame:
-    """results.csv (every column) and results.md (the columns a reader compares) in ``dest``."""
+def write_table(rows: list[dict], dest: Path, note: str = "") -> pd.DataFrame:
+    """results.csv (every column) and results.md (the columns a reader compares, under ``note``) in
+    ``dest``."""
     df = pd.DataFrame(rows)
     # variants in the order of VARIANTS, each from coarse to fine
     df["_v"] = [list(VARIANTS).index(v) for v in df["variant"]]
@@ -264,7 +265,7 @@ def write_table(rows: list[dict], dest: Path) -> pd.DataFrame:
     df["particle_steps_per_s"] = df["np"] * df["steps"] / df["tsim_s"]
     with atomic_path(dest / "results.csv") as tmp:
         df.to_csv(tmp, index=False, float_format="%.6g")
-    lines = []
+    lines = [note, ""] if note else []
     for case in CASES.values():
         d = df[df["case"] == case.name]
         if d.empty:
@@ -291,9 +292,9 @@ def _fmt(v) -> str:
     return str(v)
 
 
-def draw(df: pd.DataFrame, dest: Path) -> None:
+def draw(df: pd.DataFrame, dest: Path, note: str = "") -> None:
     """``dest``/time_vs_error.png: log-log run time against error per case, each variant a line,
-    DualSPHysics's front beside."""
+    DualSPHysics's front beside, ``note`` (the machine the times are from) on top."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -323,6 +324,8 @@ def draw(df: pd.DataFrame, dest: Path) -> None:
         ax.yaxis.set_minor_formatter(NullFormatter())
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
+    if note:
+        fig.suptitle(note, fontsize=8)
     fig.tight_layout()
     with atomic_path(dest / "time_vs_error.png") as tmp:
         fig.savefig(tmp, dpi=120, format="png")
@@ -342,6 +345,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="examine the finished runs again (new checks), without rerunning their steps")
     ap.add_argument("--table-only", action="store_true",
                     help="no new runs: table and figure of the results found")
+    ap.add_argument("--note", default="",
+                    help="a line on the table and the figure: the machine and load the run times are from")
     a = ap.parse_args(argv)
     if not a.table_only:
         for name in a.cases.split(","):
@@ -356,7 +361,7 @@ def main(argv: list[str] | None = None) -> int:
     # the committed tables summarise the default work folder; another folder keeps its own
     dest = HERE if a.workdir == DEFAULT_WORKDIR else a.workdir
     if rows:
-        draw(write_table(rows, dest), dest)
+        draw(write_table(rows, dest, a.note), dest, a.note)
     return 0
 
 
