@@ -11,6 +11,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
 import pytest
 from lxml import etree
 
@@ -144,3 +146,59 @@ def test_force_gauge_at_every_step(tmp_path):
     assert text[0] == "time [s];force [N];forcex [N];forcey [N];forcez [N]"
     assert len(text) - 1 >= 5
     assert all(line.endswith(";0;0;0;0") for line in text[1:])  # bottom 0.1 m > 2h = 0.068 m away
+
+
+@needs_gencase
+def test_3d_cylinder_mid_section_and_its_cs(tmp_path):
+    """The mid-section is the cylinder's particle rows at least 2h from both end rows (dp 0.05:
+    2h = 0.208 m, 11 rows 0.05 m apart over 0.5 m: the middle one, 0.25 m from each end, is in, its
+    neighbours, 0.2 m from one end, are out); post.py gives its C_S per rows * dp beside the whole
+    body's per cylLen."""
+    from common import analysis
+
+    src = EXAMPLES / "04_cylinder_entry_3d" / "CylinderEntry3D_Def.xml"
+    (tmp_path / src.name).write_bytes(src.read_bytes())
+    gencase(tmp_path / src.name, tmp_path, 0.05)
+    mid = analysis.cylinder_mid_section(tmp_path)
+    p = casedata.read_case_xml(tmp_path / "Case.xml")
+    from dsph.files import read_case_bi4
+    d = read_case_bi4(tmp_path / "Case.bi4")
+    y = np.unique(np.round(d.pos[d.mk == 20, 1], 9))
+    lo, hi = (float(v) for v in mid["onlypos"].split(":")[2::3])
+    inside = y[(y > lo) & (y < hi)]
+    assert mid["rows"] == len(inside) == 1 and mid["length"] == pytest.approx(0.05)
+    assert (inside - y[0] >= 2 * p["h"]).all() and (y[-1] - inside >= 2 * p["h"]).all()
+    outside = y[(y < lo) | (y > hi)]
+    assert np.minimum(outside - y[0], y[-1] - outside).max() < 2 * p["h"]
+
+    # a whole-body gauge and a mid-section ComputeForces file that are Campbell & Weynberg per length
+    cw = casedata.read_ref("cylinder_cs_campbell_weynberg_1980")
+    t = p["gap0"] / p["vEntry"] + cw["vt_over_r"].to_numpy() * p["cylR"] / p["vEntry"]
+    q = p["rhop0"] * p["vEntry"] ** 2 * p["cylR"]
+    gauge = ["time [s];force [N];forcex [N];forcey [N];forcez [N]"]
+    gauge += [f"{ti:f};{f:g};0;0;{f:g}" for ti, f in zip(t, q * p["cylLen"] * cw["Cs"])]
+    (tmp_path / "GaugesForce_Cylinder.csv").write_text("\n".join(gauge) + "\n")
+    (tmp_path / "csv").mkdir()
+    rows = ["Part;Time [s];Np;ForceFluid.x [N];ForceFluid.y [N];ForceFluid.z [N];ForceFluid [N]"]
+    forces = q * 0.05 * cw["Cs"]
+    rows += [f"{k};{ti:f};40;0;0;{f:.12E};{f:.12E}" for k, (ti, f) in enumerate(zip(t, forces))]
+    (tmp_path / "csv" / "ForceCylinderMid.csv").write_text("\n".join(rows) + "\n")
+    post = EXAMPLES / "04_cylinder_entry_3d" / "post.py"
+    r = subprocess.run([sys.executable, str(post), "run", str(tmp_path)], capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 0, r.stderr
+    s = pd.read_csv(tmp_path / "cs_summary.csv", comment="#")
+    assert list(s["section"]) == ["whole", "mid (1 of 11 rows)"]
+    assert (s["mean_dev_cw"] < 1e-4).all()
+
+
+@needs_gencase
+def test_3d_cylinder_shorter_than_4h_has_no_mid_section(tmp_path):
+    src = EXAMPLES / "04_cylinder_entry_3d" / "CylinderEntry3D_Def.xml"
+    (tmp_path / src.name).write_bytes(src.read_bytes())
+    gencase(tmp_path / src.name, tmp_path, 0.1)
+    r = subprocess.run([sys.executable, str(EXAMPLES / "04_cylinder_entry_3d" / "post.py"), "midband",
+                        str(tmp_path)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 1 and "Traceback" not in r.stderr
+    assert r.stderr.strip().endswith("it has no mid-section") and "Case.bi4" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1

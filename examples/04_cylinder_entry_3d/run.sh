@@ -7,7 +7,8 @@
 #   any of V DP COEFH COEFSOUND overrides its preset; --outdir prints the folder
 # Executables: GENCASE DUALSPHYSICS PARTVTK COMPUTEFORCES; PYTHON for post.py.
 # Output: out/V<V>_dp<DP>_h<COEFH>_c<COEFSOUND>/ (or OUT=...): Case.*, Run.out, data/,
-# GaugesForce_Cylinder.csv, particles/*.vtk, csv/ForceCylinder.csv, CS.png, cs_summary.csv.
+# GaugesForce_Cylinder.csv, particles/*.vtk, csv/ForceCylinder.csv, csv/ForceCylinderMid.csv (the
+# mid-section, rows at least 2h from the ends), CS.png, cs_summary.csv.
 set -euo pipefail
 source "$(dirname "$0")/../common/run_common.sh" "$@"
 
@@ -26,5 +27,9 @@ step dualsphysics "$DUALSPHYSICS" "$OUT/Case" "$OUT" -svres $(solver_options)
 step partvtk-fluid "$PARTVTK" -dirdata "$OUT/data" -savevtk "$OUT/particles/PartFluid" -onlytype:-all,+fluid
 step partvtk-cylinder "$PARTVTK" -dirdata "$OUT/data" -savevtk "$OUT/particles/PartCylinder" -onlymk:20
 step computeforces "$COMPUTEFORCES" -dirdata "$OUT/data" -onlymk:20 -savecsv "$OUT/csv/ForceCylinder"
+# the mid-section: the cylinder's particle rows at least 2h from its ends (post.py midband)
+step midband "$PYTHON" "$case_dir/post.py" midband "$OUT"
+step computeforces-mid "$COMPUTEFORCES" -dirdata "$OUT/data" -onlymk:20 $(cat "$OUT/logs/midband.log") \
+    -savecsv "$OUT/csv/ForceCylinderMid"
 step post "$PYTHON" "$case_dir/post.py" run "$OUT"
 echo "== done: $OUT/CS.png"

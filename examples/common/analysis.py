@@ -66,20 +66,49 @@ def body_force(run: str | Path, name: str, source: str = "auto") -> tuple[np.nda
     return f["Time"].to_numpy(float), f["ForceFluid.z"].to_numpy(float), "ComputeForces (PARTs only)"
 
 
-def cylinder_cs(run: str | Path, gauge: str = "Cylinder", source: str = "auto") -> tuple[pd.DataFrame, dict]:
+def cylinder_cs(run: str | Path, gauge: str = "Cylinder", source: str = "auto",
+                length: float | None = None) -> tuple[pd.DataFrame, dict]:
     """C_S against vt/r of a forced cylinder entry (2-D or 3-D), from :func:`body_force`.
 
     Returns columns ``time``, ``vt_r``, ``cs`` and the run parameters (``force_source`` added); in
-    3-D the force is divided by the cylinder length ``cylLen`` (C_S per unit length, as in 2-D).
+    3-D the force is divided by ``length``, by default the cylinder length ``cylLen`` (C_S per unit
+    length, as in 2-D).
     """
     p = run_params(run)
     t, fz, p["force_source"] = body_force(run, gauge, source)
-    length = p.get("cylLen", 1.0) if p["dim"] == 3 else 1.0
+    if length is None:
+        length = p.get("cylLen", 1.0) if p["dim"] == 3 else 1.0
     v, r = p["vEntry"], p["cylR"]
     df = pd.DataFrame({"time": t})
     df["vt_r"] = slamming.submergence(t, p["gap0"] / v, v, r)
     df["cs"] = slamming.slamming_coefficient(fz, p["rhop0"], v, r, length)
     return df, p
+
+
+def cylinder_mid_section(run: str | Path, mk: int = 20) -> dict:
+    """The mid-section of a 3-D cylinder along its axis y: its particle rows at least 2h from both end
+    rows, whose kernel support reaches no fluid beyond the ends, from GenCase's ``Case.bi4``.
+
+    Returns ``rows`` (of ``all_rows``), ``length`` = rows * dp (each row of particles stands for a
+    slab dp thick, as the 2-D force is per metre of such slabs) and ``onlypos``, the post-processing
+    tools' option that picks those rows (dp/2 either side, any x and z).
+    """
+    from dsph.errors import DsphError
+    from dsph.files import read_case_bi4
+
+    run = Path(run)
+    p = run_params(run)
+    d = read_case_bi4(run / "Case.bi4")
+    y = np.unique(np.round(d.pos[d.mk == mk, 1], 9))
+    if not len(y):
+        raise DsphError(f"no particle of mk {mk} (the cylinder)", file=run / "Case.bi4")
+    reach, dp = 2 * p["h"], p["dp"]
+    mid = y[(y - y[0] >= reach - 1e-6 * dp) & (y[-1] - y >= reach - 1e-6 * dp)]
+    if not len(mid):
+        raise DsphError(f"the cylinder's {len(y)} particle rows along y span {y[-1] - y[0]:g} m, "
+                        f"less than 4h = {2 * reach:g} m: it has no mid-section", file=run / "Case.bi4")
+    return {"rows": len(mid), "all_rows": len(y), "length": len(mid) * dp,
+            "onlypos": f"-onlypos:-1000:{mid[0] - dp / 2:.9g}:-1000:1000:{mid[-1] + dp / 2:.9g}:1000"}
 
 
 def cylinder_summary(df: pd.DataFrame, p: dict) -> dict:

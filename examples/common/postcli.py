@@ -4,14 +4,17 @@ from __future__ import annotations
 import argparse
 
 
-def post_parser(doc: str, studies: list[str]) -> tuple[argparse.ArgumentParser, dict]:
-    """Parser with ``run OUT`` and one ``NAME -o PREFIX OUT...`` sub-command per study name.
+def post_parser(doc: str, studies: list[str], per_run: tuple[str, ...] = ("run",)
+                ) -> tuple[argparse.ArgumentParser, dict]:
+    """Parser with ``NAME OUT`` per name of ``per_run`` (``run OUT``) and one ``NAME -o PREFIX OUT...``
+    sub-command per study name.
 
     Returns the parser and the study sub-parsers by name (to add study-specific options).
     """
     ap = argparse.ArgumentParser(prog="post.py", description=doc.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
-    sub.add_parser("run").add_argument("out")
+    for name in per_run:
+        sub.add_parser(name).add_argument("out")
     subs = {}
     for name in studies:
         sp = subs[name] = sub.add_parser(name)
