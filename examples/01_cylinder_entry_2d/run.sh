@@ -20,9 +20,7 @@ preset DEPTH 0.5 1.0
 preset COEFH 1.2 1.2
 preset COEFSOUND 20 20
 preset NPARTS 20 20
-parts_tag=""
-if [ "$NPARTS" != 20 ]; then parts_tag="_n$NPARTS"; fi
-start_run "V${V}_dp${DP}_L${TANKL}x${DEPTH}_h${COEFH}_c${COEFSOUND}${parts_tag}"
+start_run "V${V}_dp${DP}_L${TANKL}x${DEPTH}_h${COEFH}_c${COEFSOUND}$(parts_tag)"
 
 step setvars "$PYTHON" "$common_dir/setvars.py" \
     "$case_dir/CylinderEntry2D_Def.xml" "$OUT/CylinderEntry2D_Def.xml" \

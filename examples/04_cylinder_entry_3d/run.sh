@@ -4,9 +4,11 @@
 #
 #   ./run.sh                     quick preset: V 5 m/s, dp 0.03 m
 #   RES=thesis ./run.sh          thesis preset: dp 0.015 m (the study also runs DP=0.020)
-#   any of V DP COEFH COEFSOUND overrides its preset; --outdir prints the folder
+#   any of V DP COEFH COEFSOUND NPARTS overrides its preset; --outdir prints the folder
+#   NPARTS=100 ./run.sh          PARTs written over the run (TimeOut = TimeMax/NPARTS; default 20):
+#                                the mid-section's force is read at the PARTs
 # Executables: GENCASE DUALSPHYSICS PARTVTK COMPUTEFORCES; PYTHON for post.py.
-# Output: out/V<V>_dp<DP>_h<COEFH>_c<COEFSOUND>/ (or OUT=...): Case.*, Run.out, data/,
+# Output: out/V<V>_dp<DP>_h<COEFH>_c<COEFSOUND>[_n<NPARTS>]/ (or OUT=...): Case.*, Run.out, data/,
 # GaugesForce_Cylinder.csv, particles/*.vtk, csv/ForceCylinder.csv, csv/ForceCylinderMid.csv (the
 # mid-section, rows at least 2h from the ends), CS.png, cs_summary.csv.
 set -euo pipefail
@@ -16,11 +18,12 @@ preset V 5 5
 preset DP 0.03 0.015
 preset COEFH 1.2 1.2
 preset COEFSOUND 20 20
-start_run "V${V}_dp${DP}_h${COEFH}_c${COEFSOUND}"
+preset NPARTS 20 20
+start_run "V${V}_dp${DP}_h${COEFH}_c${COEFSOUND}$(parts_tag)"
 
 step setvars "$PYTHON" "$common_dir/setvars.py" \
     "$case_dir/CylinderEntry3D_Def.xml" "$OUT/CylinderEntry3D_Def.xml" \
-    vEntry=$V \
+    vEntry=$V tOut="tEnd/$NPARTS" \
     constantsdef.coefh=$COEFH constantsdef.coefsound=$COEFSOUND constantsdef.speedsystem=$V
 step gencase "$GENCASE" "$OUT/CylinderEntry3D_Def" "$OUT/Case" -save:all -dp:"$DP"
 step dualsphysics "$DUALSPHYSICS" "$OUT/Case" "$OUT" -svres $(solver_options)

@@ -38,6 +38,11 @@ preset() {
     export "${1?}"
 }
 
+# parts_tag: the output folder's suffix for NPARTS (PARTs over the run), none at the Def files' 20
+parts_tag() {
+    if [ "$NPARTS" != 20 ]; then echo "_n$NPARTS"; fi
+}
+
 # start_run TAG: fix the output folder (OUT or out/TAG); with --outdir print it and stop.
 start_run() {
     OUT="${OUT:-$case_dir/out/$1}"
