@@ -33,6 +33,7 @@ DEADRISES       := 10 20 30 40 50 60
 DENSITIES       := 500 1000
 DPS3D_quick     := 0.04 0.03
 DPS3D_thesis    := 0.020 0.015
+NPARTS_3D_ENDS  := 100
 
 # $(call run,CASE,SETTINGS): the stamp of the run of CASE with SETTINGS (VAR=value words); the rule
 # that makes it is defined the first time a run is named, so studies sharing a run share its folder.
@@ -62,6 +63,9 @@ RUNS3D     := $(foreach dp,$(DPS3D_$(RES)),$(call run,$(C4),V=5 DP=$(dp)))
 RUN2D_V5   := $(call run,$(C1),V=5)
 # 2-D at the 3-D runs' dp and h (h = coefh sqrt(dim) dp: 2-D coefh = 1.2 sqrt(3/2))
 RUNS2D_3DH := $(foreach dp,$(DPS3D_$(RES)),$(call run,$(C1),V=5 DP=$(dp) COEFH=1.4697))
+# the 3-D cylinder's mid-section (ComputeForces at the PARTs) needs many PARTs: the coarser 3-D dp
+ENDS_3D    := $(call run,$(C4),V=5 DP=$(word 1,$(DPS3D_$(RES))) NPARTS=$(NPARTS_3D_ENDS))
+ENDS_2D    := $(call run,$(C1),V=5 DP=$(word 1,$(DPS3D_$(RES))) COEFH=1.4697)
 DAMBREAK   := $(call run,$(C5),)
 
 # ---- figures and tables of each study ------------------------------------------------------------
@@ -70,6 +74,7 @@ FIG_SENS   := $(foreach s,domain dp coefH coefSound tout,$(C1)/out/$(RES)_sens_$
 FIG_WEDGE  := $(C3)/out/$(RES)_deadrise_deadrise.png
 FIG_FALL   := $(C2)/out/$(RES)_fall_penetration.png
 FIG_3D     := $(C4)/out/$(RES)_3d_vs_2d_cs.png
+FIG_ENDS   := $(C4)/out/$(RES)_3d_ends_cs.png
 
 $(FIG_FROUDE): $(FROUDE) $(C1)/post.py $(POST_LIB)
 	$(PYTHON) $(C1)/post.py froude -o $(C1)/out/$(RES)_froude $(call dirs,$(FROUDE))
@@ -89,6 +94,8 @@ $(FIG_FALL): $(FALLS) $(C2)/post.py $(POST_LIB)
 	$(PYTHON) $(C2)/post.py study -o $(C2)/out/$(RES)_fall $(call dirs,$(FALLS))
 $(FIG_3D): $(RUNS3D) $(RUN2D_V5) $(RUNS2D_3DH) $(C4)/post.py $(POST_LIB)
 	$(PYTHON) $(C4)/post.py compare -o $(C4)/out/$(RES)_3d_vs_2d $(call dirs,$(RUNS3D) $(RUN2D_V5) $(RUNS2D_3DH))
+$(FIG_ENDS): $(ENDS_3D) $(ENDS_2D) $(C4)/post.py $(POST_LIB)
+	$(PYTHON) $(C4)/post.py compare -o $(C4)/out/$(RES)_3d_ends $(call dirs,$(ENDS_3D) $(ENDS_2D))
 
 # ---- targets -------------------------------------------------------------------------------------
 .PHONY: main all cylinder-froude sensitivity wedge-deadrise cylinder-fall cylinder-3d \
@@ -100,7 +107,7 @@ cylinder-froude: $(FIG_FROUDE)
 sensitivity: $(FIG_SENS)
 wedge-deadrise: $(FIG_WEDGE)
 cylinder-fall: $(FIG_FALL)
-cylinder-3d: $(FIG_3D)
+cylinder-3d: $(FIG_3D) $(FIG_ENDS)
 cylinder-entry-2d: $(RUN2D_V5)
 cylinder-fall-2d: $(call run,$(C2),)
 wedge-entry-2d: $(call run,$(C3),)

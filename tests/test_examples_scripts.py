@@ -116,7 +116,9 @@ def make(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
 
 def test_makefile_runs_are_unique_and_shared():
     stamps = make("-s", "list").stdout.split()
-    assert len(stamps) == len(set(stamps)) == 27
+    # 28: the 3-D ends run (NPARTS 100) is the one new run of its figure, the 2-D at its h is shared
+    assert len(stamps) == len(set(stamps)) == 28
+    assert sum(s.endswith("04_cylinder_entry_3d/out/V5_dp0.04_h1.2_c20_n100/done.stamp") for s in stamps) == 1
     rel = [Path(s).relative_to(EXAMPLES) for s in stamps]
     froude = [s for s in rel if s.parts[0] == "01_cylinder_entry_2d"
               and s.parts[2].endswith("dp0.01_L2.0x0.5_h1.2_c20")]

@@ -112,7 +112,8 @@ def cylinder_mid_section(run: str | Path, mk: int = 20) -> dict:
 
 
 def cylinder_summary(df: pd.DataFrame, p: dict) -> dict:
-    """Peak C_S (raw and smoothed), its vt/r, the mean deviation from Campbell & Weynberg, and how
+    """Peak C_S (raw and smoothed), its vt/r, the mean deviation from Campbell & Weynberg, the mean
+    raw C_S (``mean_cs``) in the same window, and how
     long before the geometric contact the first non-zero force came (the columns of
     shared/perf-reference.md)."""
     xs, ys = smoothing.moving_average(df["vt_r"], df["cs"], CS_SMOOTH_WIDTH)
@@ -129,6 +130,7 @@ def cylinder_summary(df: pd.DataFrame, p: dict) -> dict:
         "peak_cs_smooth": peak_s, "vt_r_at_peak_smooth": at_s,
         "mean_dev_cw": slamming.mean_relative_deviation(df["vt_r"], df["cs"], cw["vt_over_r"], cw["Cs"],
                                                         *CS_DEVIATION_WINDOW),
+        "mean_cs": float(df.loc[df["vt_r"].between(*CS_DEVIATION_WINDOW), "cs"].mean()),
         "first_force_ms_before_contact": early,
         "force_source": p["force_source"],
         "run": Path(p["run"]).name,
