@@ -113,9 +113,8 @@ def cylinder_mid_section(run: str | Path, mk: int = 20) -> dict:
 
 def cylinder_summary(df: pd.DataFrame, p: dict) -> dict:
     """Peak C_S (raw and smoothed), its vt/r, the mean deviation from Campbell & Weynberg, the mean
-    raw C_S (``mean_cs``) in the same window, and how
-    long before the geometric contact the first non-zero force came (the columns of
-    shared/perf-reference.md)."""
+    raw C_S (``mean_cs``) in the same window, and how long before the geometric contact the first
+    non-zero force came (the columns of shared/perf-reference.md)."""
     xs, ys = smoothing.moving_average(df["vt_r"], df["cs"], CS_SMOOTH_WIDTH)
     cw = casedata.read_ref("cylinder_cs_campbell_weynberg_1980")
     peak_raw, at_raw = slamming.peak(df["vt_r"], df["cs"], *CS_PEAK_WINDOW)
