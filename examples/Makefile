@@ -34,6 +34,7 @@ DENSITIES       := 500 1000
 DPS3D_quick     := 0.04 0.03
 DPS3D_thesis    := 0.020 0.015
 NPARTS_3D_ENDS  := 100
+LENS_3D         := 1.0 2.0
 
 # $(call run,CASE,SETTINGS): the stamp of the run of CASE with SETTINGS (VAR=value words); the rule
 # that makes it is defined the first time a run is named, so studies sharing a run share its folder.
@@ -66,6 +67,8 @@ RUNS2D_3DH := $(foreach dp,$(DPS3D_$(RES)),$(call run,$(C1),V=5 DP=$(dp) COEFH=1
 # the 3-D cylinder's mid-section (ComputeForces at the PARTs) needs many PARTs: the coarser 3-D dp
 ENDS_3D    := $(call run,$(C4),V=5 DP=$(word 1,$(DPS3D_$(RES))) NPARTS=$(NPARTS_3D_ENDS))
 ENDS_2D    := $(call run,$(C1),V=5 DP=$(word 1,$(DPS3D_$(RES))) COEFH=1.4697)
+# longer cylinders (the Def file's is 0.5 m) at the ends run's settings: h/L halves and quarters
+LENGTHS_3D := $(foreach l,$(LENS_3D),$(call run,$(C4),V=5 DP=$(word 1,$(DPS3D_$(RES))) NPARTS=$(NPARTS_3D_ENDS) LEN=$(l)))
 DAMBREAK   := $(call run,$(C5),)
 
 # ---- figures and tables of each study ------------------------------------------------------------
@@ -75,6 +78,7 @@ FIG_WEDGE  := $(C3)/out/$(RES)_deadrise_deadrise.png
 FIG_FALL   := $(C2)/out/$(RES)_fall_penetration.png
 FIG_3D     := $(C4)/out/$(RES)_3d_vs_2d_cs.png
 FIG_ENDS   := $(C4)/out/$(RES)_3d_ends_cs.png
+FIG_LENGTH := $(C4)/out/$(RES)_3d_length_cs.png
 
 $(FIG_FROUDE): $(FROUDE) $(C1)/post.py $(POST_LIB)
 	$(PYTHON) $(C1)/post.py froude -o $(C1)/out/$(RES)_froude $(call dirs,$(FROUDE))
@@ -96,6 +100,8 @@ $(FIG_3D): $(RUNS3D) $(RUN2D_V5) $(RUNS2D_3DH) $(C4)/post.py $(POST_LIB)
 	$(PYTHON) $(C4)/post.py compare -o $(C4)/out/$(RES)_3d_vs_2d $(call dirs,$(RUNS3D) $(RUN2D_V5) $(RUNS2D_3DH))
 $(FIG_ENDS): $(ENDS_3D) $(ENDS_2D) $(C4)/post.py $(POST_LIB)
 	$(PYTHON) $(C4)/post.py compare -o $(C4)/out/$(RES)_3d_ends $(call dirs,$(ENDS_3D) $(ENDS_2D))
+$(FIG_LENGTH): $(ENDS_3D) $(LENGTHS_3D) $(ENDS_2D) $(C4)/post.py $(POST_LIB)
+	$(PYTHON) $(C4)/post.py compare -o $(C4)/out/$(RES)_3d_length $(call dirs,$(ENDS_3D) $(LENGTHS_3D) $(ENDS_2D))
 
 # ---- targets -------------------------------------------------------------------------------------
 .PHONY: main all cylinder-froude sensitivity wedge-deadrise cylinder-fall cylinder-3d \
@@ -107,7 +113,7 @@ cylinder-froude: $(FIG_FROUDE)
 sensitivity: $(FIG_SENS)
 wedge-deadrise: $(FIG_WEDGE)
 cylinder-fall: $(FIG_FALL)
-cylinder-3d: $(FIG_3D) $(FIG_ENDS)
+cylinder-3d: $(FIG_3D) $(FIG_ENDS) $(FIG_LENGTH)
 cylinder-entry-2d: $(RUN2D_V5)
 cylinder-fall-2d: $(call run,$(C2),)
 wedge-entry-2d: $(call run,$(C3),)

@@ -97,6 +97,19 @@ def test_resolution_presets_and_overrides(tmp_path):
     assert not calls(tmp_path)  # --outdir runs nothing
 
 
+def test_3d_cylinder_length_override(tmp_path):
+    """LEN= sets the Def file's cylLen and names the folder; the default 0.5 m keeps the plain name."""
+    case = EXAMPLES / "04_cylinder_entry_3d"
+    env = fake_tools(tmp_path)
+    env.pop("OUT", None)
+    assert run_sh(case, env, "--outdir").stdout.strip() == str(case / "out" / "V5_dp0.03_h1.2_c20")
+    longer = run_sh(case, dict(env, LEN="1.0"), "--outdir").stdout.strip()
+    assert longer == str(case / "out" / "V5_dp0.03_h1.2_c20_len1.0")
+    r = run_sh(case, dict(env, LEN="1.0", OUT=str(tmp_path / "out")))
+    assert r.returncode == 0, r.stderr
+    assert "cylLen=1.0" in calls(tmp_path)[0].split()
+
+
 def test_study_values_reach_the_tools(tmp_path):
     env = fake_tools(tmp_path)
     env["OUT"] = str(tmp_path / "out")
@@ -116,8 +129,10 @@ def make(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
 
 def test_makefile_runs_are_unique_and_shared():
     stamps = make("-s", "list").stdout.split()
-    # 28: the 3-D ends run (NPARTS 100) is the one new run of its figure, the 2-D at its h is shared
-    assert len(stamps) == len(set(stamps)) == 28
+    # 30: the 3-D ends run (NPARTS 100) is the one new run of its figure, the 2-D at its h is shared;
+    # the length figure adds the two longer cylinders
+    assert len(stamps) == len(set(stamps)) == 30
+    assert sum("_n100_len" in s for s in stamps) == 2
     assert sum(s.endswith("04_cylinder_entry_3d/out/V5_dp0.04_h1.2_c20_n100/done.stamp") for s in stamps) == 1
     rel = [Path(s).relative_to(EXAMPLES) for s in stamps]
     froude = [s for s in rel if s.parts[0] == "01_cylinder_entry_2d"

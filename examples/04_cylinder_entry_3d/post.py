@@ -5,8 +5,8 @@
                                               may be mixed in): PREFIX_cs.png, PREFIX_peak.csv
     post.py midband OUT                       prints the -onlypos option of the cylinder's mid-section
 
-C_S = F_z/(rho v^2 r L) per unit length L = 0.5 m of the cylinder (in 2-D L = 1 m of the per-metre
-force), from the in-run force gauge; references as in 01_cylinder_entry_2d. Where the run has
+C_S = F_z/(rho v^2 r L) per unit length of the cylinder, L = cylLen (0.5 m; run.sh LEN=), as in
+2-D per metre, from the in-run force gauge; references as in 01_cylinder_entry_2d. Where the run has
 csv/ForceCylinderMid.csv (ComputeForces on the mid-section, at the PARTs), the mid-section's C_S per
 unit length (its particle rows at least 2h from the ends, analysis.cylinder_mid_section) is drawn and
 tabulated beside: the part of the cylinder that sees no fluid beyond its ends.
@@ -30,8 +30,8 @@ NOTES = ["C_S = F_z/(rho v^2 r L) per unit length of the cylinder; peak over "
 
 def curves(out: str) -> list[tuple]:
     """(curve, summary row) of the whole body and, where ComputeForces measured it, its mid-section."""
-    keys = ("vEntry", "dp", "coefH")
     df, p = analysis.cylinder_cs(out)
+    keys = ("vEntry", "dp", "coefH") + (("cylLen",) if p["dim"] == 3 else ())
     found = [((df, p, f"{p['dim']}-D, " + analysis.label(p, keys)),
               dict(analysis.cylinder_summary(df, p), dim=p["dim"], section="whole"))]
     if p["dim"] == 3 and (Path(out) / "csv" / f"Force{MID}.csv").exists():

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# 04_cylinder_entry_3d: 3-D cylinder (r 0.1 m, length 0.5 m along y) driven into still water at V
+# 04_cylinder_entry_3d: 3-D cylinder (r 0.1 m, length LEN = 0.5 m along y) driven into still water at V
 # in a 2.0 x 2.5 m tank, 0.5 m deep; C_S per unit length from the in-run force gauge.
 #
 #   ./run.sh                     quick preset: V 5 m/s, dp 0.03 m
 #   RES=thesis ./run.sh          thesis preset: dp 0.015 m (the study also runs DP=0.020)
-#   any of V DP COEFH COEFSOUND NPARTS overrides its preset; --outdir prints the folder
+#   any of V DP COEFH COEFSOUND NPARTS LEN overrides its preset; --outdir prints the folder
+#   LEN=1.0 ./run.sh             cylinder length [m] (default 0.5; must be below the tank's 2.5 m)
 #   NPARTS=100 ./run.sh          PARTs written over the run (TimeOut = TimeMax/NPARTS; default 20):
 #                                the mid-section's force is read at the PARTs
 # Executables: GENCASE DUALSPHYSICS PARTVTK COMPUTEFORCES; PYTHON for post.py.
-# Output: out/V<V>_dp<DP>_h<COEFH>_c<COEFSOUND>[_n<NPARTS>]/ (or OUT=...): Case.*, Run.out, data/,
+# Output: out/V<V>_dp<DP>_h<COEFH>_c<COEFSOUND>[_n<NPARTS>][_len<LEN>]/ (or OUT=...): Case.*, Run.out, data/,
 # GaugesForce_Cylinder.csv, particles/*.vtk, csv/ForceCylinder.csv, csv/ForceCylinderMid.csv (the
 # mid-section, rows at least 2h from the ends), CS.png, cs_summary.csv.
 set -euo pipefail
@@ -19,11 +20,14 @@ preset DP 0.03 0.015
 preset COEFH 1.2 1.2
 preset COEFSOUND 20 20
 preset NPARTS 20 20
-start_run "V${V}_dp${DP}_h${COEFH}_c${COEFSOUND}$(parts_tag)"
+preset LEN 0.5 0.5
+# a length other than the Def file's 0.5 m adds _len<LEN> to the folder name
+len_tag=""; if [ "$LEN" != 0.5 ]; then len_tag="_len$LEN"; fi
+start_run "V${V}_dp${DP}_h${COEFH}_c${COEFSOUND}$(parts_tag)$len_tag"
 
 step setvars "$PYTHON" "$common_dir/setvars.py" \
     "$case_dir/CylinderEntry3D_Def.xml" "$OUT/CylinderEntry3D_Def.xml" \
-    vEntry=$V tOut="tEnd/$NPARTS" \
+    vEntry=$V tOut="tEnd/$NPARTS" cylLen=$LEN \
     constantsdef.coefh=$COEFH constantsdef.coefsound=$COEFSOUND constantsdef.speedsystem=$V
 step gencase "$GENCASE" "$OUT/CylinderEntry3D_Def" "$OUT/Case" -save:all -dp:"$DP"
 step dualsphysics "$DUALSPHYSICS" "$OUT/Case" "$OUT" -svres $(solver_options)
