@@ -42,7 +42,8 @@ def run_params(run: str | Path) -> dict[str, float]:
 def label(p: dict, keys: tuple[str, ...]) -> str:
     """Short legend text from run parameters, e.g. ``V=5 m/s, dp=0.01 m``."""
     names = {"vEntry": ("V", "m/s"), "dp": ("dp", "m"), "coefH": ("coefh", ""),
-             "coefSound": ("coefsound", ""), "deadrise": ("beta", "deg"), "rhoBody": ("rho_b", "kg/m3"), "cylLen": ("L", "m")}
+             "coefSound": ("coefsound", ""), "deadrise": ("beta", "deg"), "rhoBody": ("rho_b", "kg/m3"),
+             "cylLen": ("L", "m")}
     parts = []
     for k in keys:
         if k == "domain":
