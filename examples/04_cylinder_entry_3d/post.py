@@ -32,14 +32,15 @@ def curves(out: str) -> list[tuple]:
     """(curve, summary row) of the whole body and, where ComputeForces measured it, its mid-section."""
     df, p = analysis.cylinder_cs(out)
     keys = ("vEntry", "dp", "coefH") + (("cylLen",) if p["dim"] == 3 else ())
+    length = {"length_m": p["cylLen"]} if p["dim"] == 3 else {}
     found = [((df, p, f"{p['dim']}-D, " + analysis.label(p, keys)),
-              dict(analysis.cylinder_summary(df, p), dim=p["dim"], section="whole"))]
+              dict(analysis.cylinder_summary(df, p), dim=p["dim"], **length, section="whole"))]
     if p["dim"] == 3 and (Path(out) / "csv" / f"Force{MID}.csv").exists():
         mid = analysis.cylinder_mid_section(out)
         df, p = analysis.cylinder_cs(out, MID, "parts", mid["length"])
         rows = f"{mid['rows']} of {mid['all_rows']} rows"
         found.append(((df, p, f"3-D mid-section ({rows}), " + analysis.label(p, keys)),
-                      dict(analysis.cylinder_summary(df, p), dim=3, section=f"mid ({rows})")))
+                      dict(analysis.cylinder_summary(df, p), dim=3, **length, section=f"mid ({rows})")))
     return found
 
 
@@ -62,7 +63,8 @@ def main(argv: list[str]) -> int:
         print(plots.cs_compare(runs, f"{a.prefix}_cs.png", "Cylinder entry: 3-D (per unit length) and 2-D"))
         print(plots.save_table(rows, f"{a.prefix}_peak.csv", NOTES))
     for r in rows:
-        print(f"{r['dim']}-D dp {r['dp_m']:g} ({r['section']}): peak C_S raw {r['peak_cs_raw']:.3f}, "
+        at = f", L {r['length_m']:g} m" if "length_m" in r else ""
+        print(f"{r['dim']}-D dp {r['dp_m']:g}{at} ({r['section']}): peak C_S raw {r['peak_cs_raw']:.3f}, "
               f"smoothed {r['peak_cs_smooth']:.3f}; mean deviation from Campbell & Weynberg "
               f"{100 * r['mean_dev_cw']:.0f} %")
     return 0
