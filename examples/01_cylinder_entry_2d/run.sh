@@ -20,7 +20,7 @@ preset DEPTH 0.5 1.0
 preset COEFH 1.2 1.2
 preset COEFSOUND 20 20
 preset NPARTS 20 20
-start_run "V${V}_dp${DP}_L${TANKL}x${DEPTH}_h${COEFH}_c${COEFSOUND}$(parts_tag)"
+start_run "V${V}_dp${DP}_L${TANKL}x${DEPTH}_h${COEFH}_c${COEFSOUND}$(tag_unless NPARTS 20 _n)"
 
 step setvars "$PYTHON" "$common_dir/setvars.py" \
     "$case_dir/CylinderEntry2D_Def.xml" "$OUT/CylinderEntry2D_Def.xml" \

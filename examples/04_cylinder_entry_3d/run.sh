@@ -21,9 +21,7 @@ preset COEFH 1.2 1.2
 preset COEFSOUND 20 20
 preset NPARTS 20 20
 preset LEN 0.5 0.5
-# a length other than the Def file's 0.5 m adds _len<LEN> to the folder name
-len_tag=""; if [ "$LEN" != 0.5 ]; then len_tag="_len$LEN"; fi
-start_run "V${V}_dp${DP}_h${COEFH}_c${COEFSOUND}$(parts_tag)$len_tag"
+start_run "V${V}_dp${DP}_h${COEFH}_c${COEFSOUND}$(tag_unless NPARTS 20 _n)$(tag_unless LEN 0.5 _len)"
 
 step setvars "$PYTHON" "$common_dir/setvars.py" \
     "$case_dir/CylinderEntry3D_Def.xml" "$OUT/CylinderEntry3D_Def.xml" \

@@ -38,9 +38,10 @@ preset() {
     export "${1?}"
 }
 
-# parts_tag: the output folder's suffix for NPARTS (PARTs over the run), none at the Def files' 20
-parts_tag() {
-    if [ "$NPARTS" != 20 ]; then echo "_n$NPARTS"; fi
+# tag_unless NAME DEFAULT PREFIX: the output folder's suffix PREFIX<value of NAME>, none where NAME
+# has the Def file's DEFAULT (so the folders of default runs keep their names)
+tag_unless() {
+    if [ "${!1}" != "$2" ]; then echo "$3${!1}"; fi
 }
 
 # start_run TAG: fix the output folder (OUT or out/TAG); with --outdir print it and stop.
