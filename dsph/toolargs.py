@@ -21,6 +21,7 @@ import numba
 import numpy as np
 
 from dsph.errors import DsphError
+from dsph.threads import thread_count
 
 # DualSPHysics limits for option files (spec §4.1).
 _MAX_OPT_TOKENS = 50
@@ -216,5 +217,6 @@ def tool_main(argv: Sequence[str], usage: str, run: Callable[[list[str]], None])
     if not argv or argv[0].lower() in HELP_OPTIONS:
         print(usage, end="")
         return 0 if argv else 1
-    run(list(argv))
+    with thread_count():   # -threads:n sets the count while the run parses its options
+        run(list(argv))
     return 0

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dsph.errors import cli_entry
+from dsph.threads import thread_count
 from solver import options
 from solver.runner import run
 
@@ -13,4 +14,5 @@ def main(argv: list[str]) -> int:
     if opts.help or opts.case is None:
         print(options.help_text(), end="")
         return 0
-    return run(opts)
+    with thread_count(opts.threads):
+        return run(opts)

@@ -145,8 +145,6 @@ def run(opts: RunOptions) -> int:
     cfg = RunConfig.build(case, params, head.case_pos_min, head.case_pos_max)
     if opts.cfl is not None:
         cfg.cfl = opts.cfl
-    nthreads = opts.threads or numba.config.NUMBA_NUM_THREADS
-    numba.set_num_threads(min(nthreads, numba.config.NUMBA_NUM_THREADS))
     motion = None
     if case.nmoving:
         from solver.motion import MotionSystem

@@ -186,8 +186,8 @@ SPEC12 = [  # gencase-xml.md §12: real GenCase v5.4 runs of the full-size study
 
 @pytest.mark.parametrize("name,counts", SPEC12)
 def test_full_size_study_cases(name, counts, tmp_path):
-    from conftest import SHARED
-    assert main([str(SHARED / "cases" / f"{name}_Def"), str(tmp_path / "Case")]) == 0
+    from conftest import CASES as DEF_CASES
+    assert main([str(DEF_CASES / f"{name}_Def"), str(tmp_path / "Case")]) == 0
     x = read_casexml(tmp_path / "Case.xml")
     assert {k: x.count(k) for k in counts} == counts
     if name == "CaseCylinderFall2D":

@@ -11,10 +11,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import SHARED
+from conftest import CASES
 from gencase.case import build_case
 
-STUDY_FALL = SHARED / "cases" / "CaseCylinderFall2D_Def.xml"
+STUDY_FALL = CASES / "CaseCylinderFall2D_Def.xml"
 
 
 @pytest.mark.parametrize("dp, n_all, n_body", [(0.01, 11422, 137), (0.005, 42976, 421)])
