@@ -1,5 +1,5 @@
 """``python -m measuretool``: same as the ``measuretool`` console script
-(``python -m measuretool.computeforces_cli`` runs ``computeforces``)."""
+(``python -m measuretool.computeforces`` runs ``computeforces``)."""
 import sys
 
 from measuretool.cli import main

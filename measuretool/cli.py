@@ -27,7 +27,7 @@ from dsph.toolargs import CommonOptions, OptionReader, parse_plus_minus, tool_ma
 from dsph.tooldata import DataSource
 from dsph.toolselect import ParticleFilter
 from dsph.toolvars import VARIABLES, particle_mass
-from measuretool import hvars as hv
+from measuretool.elevation import HVARS, HvarsCsv
 from measuretool.csvout import MeasureCsv
 from measuretool.interpolate import kernel_sums, shepard
 from measuretool.points import PointSet, parse_points_def, read_points_file, read_points_pos
@@ -99,7 +99,7 @@ def parse_args(argv: list[str]) -> Config:
             cfg.elevation = True
             cfg.elev_threshold = float(opt.number()) if opt.values else None
         elif name == "hvars":
-            cfg.hvars = parse_plus_minus(opt, list(hv.HVARS), cfg.hvars, {})
+            cfg.hvars = parse_plus_minus(opt, list(HVARS), cfg.hvars, {})
         elif name in ("kclimit", "kcdummy", "distinter_2h", "distinter"):
             value = float(opt.number())
             if value < 0 or (name == "distinter_2h" and value == 0):
@@ -136,7 +136,7 @@ class _Run:
     base: Path
     lines: list[np.ndarray]
     csvs: dict[str, MeasureCsv] = field(default_factory=dict)
-    elev: hv.HvarsCsv | None = None
+    elev: HvarsCsv | None = None
 
 
 def _points_of_part(cfg: Config, k: int, tracker: Tracker | None, part, ptype, mk) -> np.ndarray:
@@ -230,7 +230,7 @@ def run(cfg: Config) -> None:
                                      label, unit, ncomp, pointset.pos, cfg.common.sep)
     if cfg.elevation:
         thr = cfg.elev_threshold if cfg.elev_threshold is not None else (0.4 if dim == 2 else 0.5)
-        r.elev = hv.HvarsCsv(base, ["eta"] + [v for v in cfg.hvars if v != "eta"],
+        r.elev = HvarsCsv(base, ["eta"] + [v for v in cfg.hvars if v != "eta"],
                              [pointset.pos[line[0]] for line in r.lines], thr, cfg.common.sep)
     print(f"Config> Data:{dim}D  KcLimit:{cfg.kclimit if cfg.kclimit is not None else 0.5}  "
           f"KcUseDummy:{cfg.kcusedummy}  KcDummy:{cfg.kcdummy:f}")

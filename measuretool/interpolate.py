@@ -12,7 +12,7 @@ within the kernel support :math:`2h`:
 (:mod:`dsph.kernels`), evaluated in float32 on the float32 distance as the tools do; the sums are
 double. Checked against the real MeasureTool (fixtures ``Measure_*.csv``): the same digits.
 
-The free-surface quantities built on :math:`k_c` are in :mod:`measuretool.hvars`.
+The free-surface quantities built on :math:`k_c` are in :mod:`measuretool.elevation`.
 
 Loops are numba, parallel over the points, each point visiting the particles of its 3x3(x3)
 neighbour cells of :mod:`dsph.cells` in cell order, so the sums do not depend on the thread count.

@@ -27,7 +27,7 @@ from dsph.tooldata import DataSource
 from dsph.toolselect import ParticleFilter
 from dsph.toolvars import DEFAULT_VARS, INTERACTION_VARS, VARIABLES, parse_vars, particle_columns
 from partvtk import csvout
-from partvtk.acevor import Physics, part_ace_vor, physics
+from partvtk.acceleration_vorticity import Physics, part_ace_vor, physics
 
 PROG = "partvtk"
 # Output option -> file extension of its per-part files (None: one file for all parts).

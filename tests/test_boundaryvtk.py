@@ -35,8 +35,8 @@ from dsph.errors import DsphError
 from dsph.files import (read_float_info, read_motion_ref, read_part, read_part_head, write_float_info,
                         write_motion_ref, write_part_head)
 from dsph.toolargs import OptionReader
-from partvtk import boundary_cli
-from partvtk.boundary_cli import main, rigid_motion
+from partvtk import boundaryvtk
+from partvtk.boundaryvtk import main, rigid_motion
 
 DP = 0.01
 FALL = ("cylinder_fall_2d", 60, 0.05, 97)       # case, mk, radius, particles
@@ -208,7 +208,7 @@ def test_rigid_motion_fits():
 def test_onlytype_lists():
     def types(text):
         (opt,) = list(OptionReader([f"-onlytype:{text}"]))
-        return boundary_cli._parse_types(opt)
+        return boundaryvtk._parse_types(opt)
 
     assert types("floating") == ["floating"]
     assert types("moving,floating") == ["moving", "floating"]
@@ -276,7 +276,7 @@ def test_moving_body_missing_from_motion_file(tmp_path, capsys):
 
 def test_command_line(tmp_path):
     d = _case(tmp_path, "cylinder_fall_2d")
-    cmd = [sys.executable, "-m", "partvtk.boundary_cli", "-loadvtk", "AutoActual", "-motiondata",
+    cmd = [sys.executable, "-m", "partvtk.boundaryvtk", "-loadvtk", "AutoActual", "-motiondata",
            str(d / "data"), "-savevtkdata", str(d / "boundary" / "Floating"), "-onlytype:floating"]
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO, timeout=120)
     assert r.returncode == 0, r.stderr

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from conftest import FIXTURES
-from measuretool.computeforces_cli import main
+from measuretool.computeforces import main
 
 SOLVER = FIXTURES / "solver"
 TOOLS = FIXTURES / "tools"

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from conftest import FIXTURES
-from measuretool.computeforces_cli import iter_part_forces, main, parse_args
+from measuretool.computeforces import iter_part_forces, main, parse_args
 
 ENTRY = FIXTURES / "solver" / "cylinder_entry_2d" / "data"
 FALL = FIXTURES / "solver" / "cylinder_fall_2d" / "data"

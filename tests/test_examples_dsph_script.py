@@ -39,8 +39,8 @@ TOOLS = {"GenCase_linux64": "gencase", "DualSPHysics5.4CPU_linux64": "dualsphysi
          "FloatingInfo_linux64": "floatinginfo", "BoundaryVTK_linux64": "boundaryvtk",
          "IsoSurface_linux64": "isosurface"}
 # Console scripts newer than some installs: run as ``python -m <module>`` when not installed.
-MODULES = {"partvtkout": "partvtk.out_cli", "boundaryvtk": "partvtk.boundary_cli",
-           "isosurface": "partvtk.iso_cli"}
+MODULES = {"partvtkout": "partvtk.partvtkout", "boundaryvtk": "partvtk.boundaryvtk",
+           "isosurface": "partvtk.isosurface"}
 missing = [c for c in TOOLS.values() if not (BIN / c).exists() and c not in MODULES]
 RESUME_HEADER = "Part;TimeStep [s];Nout;Nout_Pos;Nout_Rhop;Nout_Vel;Nout_Unknown"
 G = 9.81

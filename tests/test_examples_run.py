@@ -22,7 +22,7 @@ from common import analysis, casedata  # noqa: E402
 
 BIN = Path(sys.executable).parent
 TOOL_PACKAGES = {"GENCASE": "gencase/cli.py", "DUALSPHYSICS": "solver/cli.py", "PARTVTK": "partvtk/cli.py",
-                 "COMPUTEFORCES": "measuretool/computeforces_cli.py"}
+                 "COMPUTEFORCES": "measuretool/computeforces.py"}
 TOOL_COMMANDS = {"GENCASE": "gencase", "DUALSPHYSICS": "dualsphysics", "PARTVTK": "partvtk",
                  "COMPUTEFORCES": "computeforces"}
 missing = [p for p in TOOL_PACKAGES.values() if not (REPO / p).exists()]

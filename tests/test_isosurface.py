@@ -31,7 +31,7 @@ from conftest import FIXTURES
 from dsph.files import read_case_bi4, read_part
 from dsph.vtkio import read_polydata
 from gencase.cli import main as gencase_main
-from partvtk.iso_cli import main
+from partvtk.isosurface import main
 
 DATA = FIXTURES / "solver" / "dambreak_2d" / "data"
 # Water column of CaseDambreakVal2D_Def.xml (fixtures README, dambreak_2d): x 0..1, z 0..2 m.
@@ -337,7 +337,7 @@ def test_3d_slice_needs_planes(block, tmp_path, capsys):
 
 
 def test_command_line(tmp_path):
-    cmd = [sys.executable, "-m", "partvtk.iso_cli"]
+    cmd = [sys.executable, "-m", "partvtk.isosurface"]
     ok = subprocess.run([*cmd, "-dirin", str(DATA), "-saveiso", str(tmp_path / "sub" / "Surface"),
                          "-last:0"], capture_output=True, text=True, cwd=Path(__file__).parents[1])
     assert ok.returncode == 0, ok.stderr

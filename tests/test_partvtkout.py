@@ -19,7 +19,7 @@ from vtk.util.numpy_support import vtk_to_numpy
 
 from conftest import FIXTURES
 from dsph.vtkio import read_polydata
-from partvtk.out_cli import main
+from partvtk.partvtkout import main
 
 DATA = FIXTURES / "solver" / "dambreak_2d" / "data"
 EMPTY = FIXTURES / "solver" / "cylinder_fall_2d" / "data"  # header-only PartOut_000.obi4
@@ -188,7 +188,7 @@ def test_help_and_no_arguments(capsys):
 
 
 def _command(kind: str) -> list[str]:
-    return [sys.executable, "-m", "partvtk.out_cli"] if kind == "module" else [str(BIN / "partvtkout")]
+    return [sys.executable, "-m", "partvtk.partvtkout"] if kind == "module" else [str(BIN / "partvtkout")]
 
 
 @pytest.mark.parametrize("kind", ["module", "console script"])

@@ -6,9 +6,9 @@ import pytest
 from conftest import FIXTURES
 from floatinginfo.cli import main as floatinginfo
 from measuretool.cli import main as measuretool
-from measuretool.computeforces_cli import main as computeforces
+from measuretool.computeforces import main as computeforces
 from partvtk.cli import main as partvtk
-from partvtk.out_cli import main as partvtkout
+from partvtk.partvtkout import main as partvtkout
 
 ENTRY = FIXTURES / "solver" / "cylinder_entry_2d" / "data"
 FALL = FIXTURES / "solver" / "cylinder_fall_2d" / "data"

@@ -8,7 +8,7 @@ import pytest
 
 from conftest import FIXTURES
 from measuretool.cli import main as measuretool
-from measuretool.computeforces_cli import main as computeforces
+from measuretool.computeforces import main as computeforces
 from partvtk.cli import main as partvtk
 
 DATA = FIXTURES / "solver" / "cylinder_entry_2d" / "data"

@@ -25,7 +25,7 @@ from conftest import FIXTURES
 from dsph.vtkio import read_polydata
 from floatinginfo.cli import main as floatinginfo
 from measuretool.cli import main as measuretool
-from measuretool.computeforces_cli import main as computeforces
+from measuretool.computeforces import main as computeforces
 from partvtk.cli import main as partvtk
 
 RHO0, G = 1000.0, 9.81

@@ -601,7 +601,7 @@ def run(cfg: Config) -> None:
 
 @cli_entry(PROG)
 def main(argv: list[str]) -> int:
-    """Entry point of ``boundaryvtk`` (console script and ``python -m partvtk.boundary_cli``)."""
+    """Entry point of ``boundaryvtk`` (console script and ``python -m partvtk.boundaryvtk``)."""
     return tool_main(argv, USAGE, lambda a: run(parse_args(a)))
 
 

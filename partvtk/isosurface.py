@@ -696,7 +696,7 @@ def run(cfg: Config) -> None:
 
 @cli_entry(PROG)
 def main(argv: list[str]) -> int:
-    """Entry point of ``isosurface`` (console script and ``python -m partvtk.iso_cli``)."""
+    """Entry point of ``isosurface`` (console script and ``python -m partvtk.isosurface``)."""
     return tool_main(argv, USAGE, lambda a: run(parse_args(a)))
 
 

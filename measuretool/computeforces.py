@@ -339,7 +339,7 @@ def run_gauge(cfg: Config) -> None:
 
 @cli_entry(PROG)
 def main(argv: list[str]) -> int:
-    """Entry point of ``computeforces`` (console script and ``python -m measuretool.computeforces_cli``)."""
+    """Entry point of ``computeforces`` (console script and ``python -m measuretool.computeforces``)."""
     return tool_main(argv, USAGE, lambda a: run(parse_args(a)))
 
 

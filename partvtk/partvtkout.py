@@ -261,7 +261,7 @@ def run(cfg: Config) -> None:
 
 @cli_entry(PROG)
 def main(argv: list[str]) -> int:
-    """Entry point of ``partvtkout`` (console script and ``python -m partvtk.out_cli``)."""
+    """Entry point of ``partvtkout`` (console script and ``python -m partvtk.partvtkout``)."""
     return tool_main(argv, USAGE, lambda a: run(parse_args(a)))
 
 
