@@ -8,7 +8,8 @@ from the body centre to the second reference particle at PART 0 and the same vec
 limits tiny angles to ~1e-8 rad, and the real files carry that quantisation.
 
 3-D (not verified: no 3-D FloatingInfo output among the fixtures): the rotation R that best maps
-the two centre-to-reference vectors of PART 0 onto the current ones (Kabsch), decomposed as
+the two centre-to-reference vectors of PART 0 onto the current ones (Kabsch,
+:func:`dsph.rigidfit.fit_rotation`), decomposed as
 ``R = Rz(yaw) Ry(pitch) Rx(roll)``.
 """
 from __future__ import annotations
@@ -17,6 +18,8 @@ import math
 
 import numpy as np
 
+from dsph.rigidfit import fit_rotation
+
 
 def pitch_2d(u: np.ndarray, v: np.ndarray) -> float:
     """Rotation [deg] about +y taking the x-z vector u to v (acos of the normalised dot product)."""
@@ -24,14 +27,6 @@ def pitch_2d(u: np.ndarray, v: np.ndarray) -> float:
     ang = math.degrees(math.acos(max(-1.0, min(1.0, c))))
     cross_y = u[2] * v[0] - u[0] * v[2]
     return ang if cross_y > 0 else -ang
-
-
-def rotation_fit(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Rotation matrix R minimising sum |R u_i - v_i|^2 (Kabsch), u and v of shape (k, 3)."""
-    h = u.T @ v
-    a, _, bt = np.linalg.svd(h)
-    d = np.sign(np.linalg.det(bt.T @ a.T)) or 1.0
-    return bt.T @ np.diag([1.0, 1.0, d]) @ a.T
 
 
 def euler_zyx(r: np.ndarray) -> tuple[float, float, float]:
@@ -59,4 +54,4 @@ def body_angles(center0: np.ndarray, ref0: np.ndarray, center: np.ndarray, ref: 
     v = ref[1:] - center if len(ref) > 2 else ref - center
     u = np.vstack([u, np.cross(u[0], u[-1])])
     v = np.vstack([v, np.cross(v[0], v[-1])])
-    return euler_zyx(rotation_fit(u, v))
+    return euler_zyx(fit_rotation(u, v))

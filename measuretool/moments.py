@@ -20,7 +20,8 @@ Extrinsic (``ex``, ``e``): the axis is fixed in space.
 Intrinsic (``in``, ``i``; also the old ``-momentaxis``): the axis is fixed **to the selected body**.
 Its points are given in the body's position at the first part processed and move with the
 body's rigid motion: at each part the rotation :math:`R` and the centroid :math:`\mathbf c` of
-the selected particles are fitted (least squares, by Idp, Kabsch; in 2-D the rotation about y)
+the selected particles are fitted (least squares, by Idp, Kabsch; in 2-D the rotation about y;
+:func:`dsph.rigidfit.fit_rigid_motion`)
 so that :math:`\mathbf r_i \approx R(\mathbf r_i^0-\mathbf c^0)+\mathbf c`, and the axis becomes
 :math:`\mathbf p_1 = R(\mathbf p_1^0-\mathbf c^0)+\mathbf c`, :math:`\mathbf u=R\mathbf u^0`.
 For a fixed boundary (positions unchanged) :math:`R=I` exactly and intrinsic = extrinsic.
@@ -35,6 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dsph.errors import DsphError
+from dsph.rigidfit import fit_rigid_motion
 from dsph.toolargs import Option
 
 MOMENT_OPTIONS = ("momentaxis", "momentaxisin", "momentaxisex", "momentin_xyz", "momentex_xyz")
@@ -121,17 +123,8 @@ class BodyFrame:
         b = np.asarray(pos, dtype=np.float64)[ok]
         if np.array_equal(a, b):
             return np.eye(3), np.zeros(3), np.zeros(3)
-        c0, c = a.mean(axis=0), b.mean(axis=0)
+        rot, c0, c = fit_rigid_motion(a, b, data2d=self.dim == 2)
         a0, b0 = a - c0, b - c
-        if self.dim == 2:
-            th = math.atan2(float((a0[:, 0] * b0[:, 2] - a0[:, 2] * b0[:, 0]).sum()),
-                            float((a0[:, 0] * b0[:, 0] + a0[:, 2] * b0[:, 2]).sum()))
-            cs, sn = math.cos(th), math.sin(th)
-            rot = np.array([[cs, 0.0, -sn], [0.0, 1.0, 0.0], [sn, 0.0, cs]])
-        else:
-            u, _, vt = np.linalg.svd(a0.T @ b0)
-            d = 1.0 if np.linalg.det(vt.T @ u.T) >= 0 else -1.0
-            rot = vt.T @ np.diag([1.0, 1.0, d]) @ u.T
         resid = float(np.abs(a0 @ rot.T - b0).max())
         if resid > self.tol:
             raise DsphError(f"intrinsic moment: the selected particles do not move as one rigid body "

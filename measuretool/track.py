@@ -2,25 +2,13 @@
 
 The body's rigid motion between the first processed part and the current one is the
 least-squares rotation and translation of its particles (matched by Idp), found with the
-Kabsch/SVD method; the points get the same motion.
+Kabsch/SVD method (:func:`dsph.rigidfit.fit_rigid_motion`); the points get the same motion.
 """
 from __future__ import annotations
 
 import numpy as np
 
-
-def rigid_motion(ref: np.ndarray, cur: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    r"""Rotation ``r``, reference centroid ``c0`` and current centroid ``c1`` with
-    :math:`x_{cur} \approx R\,(x_{ref}-c_0)+c_1` (Kabsch: SVD of the cross-covariance).
-
-    ``ref`` and ``cur`` are (n, 3) positions of the same particles in the same order.
-    """
-    c0, c1 = ref.mean(axis=0), cur.mean(axis=0)
-    a, b = ref - c0, cur - c1
-    u, _, vt = np.linalg.svd(a.T @ b)
-    d = np.sign(np.linalg.det(vt.T @ u.T)) or 1.0
-    r = vt.T @ np.diag([1.0, 1.0, d]) @ u.T
-    return r, c0, c1
+from dsph.rigidfit import fit_rigid_motion
 
 
 class Tracker:
@@ -39,5 +27,5 @@ class Tracker:
             return self.points
         ref_idp, ref_pos = self._ref
         common, ia, ib = np.intersect1d(ref_idp, idp, return_indices=True)
-        r, c0, c1 = rigid_motion(ref_pos[ia], pos[ib])
+        r, c0, c1 = fit_rigid_motion(ref_pos[ia], pos[ib])
         return (self.points - c0) @ r.T + c1

@@ -66,7 +66,6 @@ fixture shows them.
 from __future__ import annotations
 
 import contextlib
-import math
 import re
 import sys
 from dataclasses import dataclass, field
@@ -82,6 +81,7 @@ from dsph.constants import BLOCK_KINDS
 from dsph.errors import DsphError, cli_entry
 from dsph.files import (FloatInfo, MotionRef, PartHead, read_float_info, read_motion_ref,
                         read_part_head)
+from dsph.rigidfit import fit_rigid_motion
 from dsph.toolargs import CommonOptions, Option, OptionReader, parse_int_list, tool_main
 
 PROG = "boundaryvtk"
@@ -369,34 +369,12 @@ def merge_shapes(parts: list[tuple[Path, Shapes]]) -> Shapes:
 
 
 # -- rigid motion -------------------------------------------------------------------------------
-def rotation_2d(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Rotation about +y best mapping the x-z vectors ``u`` (k, 3) onto ``v`` (least squares)."""
-    s = float(np.sum(u[:, 2] * v[:, 0] - u[:, 0] * v[:, 2]))
-    c = float(np.sum(u[:, 0] * v[:, 0] + u[:, 2] * v[:, 2]))
-    th = math.atan2(s, c) if (s or c) else 0.0
-    cs, sn = math.cos(th), math.sin(th)
-    return np.array([[cs, 0.0, sn], [0.0, 1.0, 0.0], [-sn, 0.0, cs]])
-
-
-def rotation_3d(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Proper rotation R minimising sum |R u_i - v_i|^2 (Kabsch, SVD), u and v of shape (k, 3)."""
-    h = u.T @ v
-    if not np.any(h):
-        return np.eye(3)
-    a, _, bt = np.linalg.svd(h)
-    d = 1.0 if np.linalg.det(bt.T @ a.T) >= 0 else -1.0
-    return bt.T @ np.diag([1.0, 1.0, d]) @ a.T
-
-
 def rigid_motion(ref0: np.ndarray, ref: np.ndarray, data2d: bool, center0: np.ndarray | None = None,
                  center: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """(R, t) with ``x' = R x + t``: the motion taking the reference particles ``ref0`` (k, 3) to
     ``ref`` (k, 3); about the body centre ``center0 -> center`` when given (floating bodies), else
-    about the mean of the reference particles (moving bodies)."""
-    c0 = ref0.mean(axis=0) if center0 is None else np.asarray(center0, dtype=np.float64)
-    c1 = ref.mean(axis=0) if center is None else np.asarray(center, dtype=np.float64)
-    u, v = ref0 - c0, ref - c1
-    rot = rotation_2d(u, v) if data2d else rotation_3d(u, v)
+    about the mean of the reference particles (moving bodies). The fit is :mod:`dsph.rigidfit`."""
+    rot, c0, c1 = fit_rigid_motion(ref0, ref, data2d, center0, center)
     return rot, c1 - rot @ c0
 
 
