@@ -31,14 +31,8 @@ import numpy as np
 from dsph import bi4
 from dsph.bi4 import (TYPE_BOOL, TYPE_DOUBLE, TYPE_DOUBLE3, TYPE_FLOAT, TYPE_FLOAT3, TYPE_INT,
                       TYPE_LLONG, TYPE_TEXT, TYPE_UCHAR, TYPE_UINT, TYPE_ULLONG, TYPE_USHORT, Item)
+from dsph.constants import TYPE_CODE
 from dsph.errors import DsphError
-
-# Particle type codes as the solver's VTK/CSV "Type" (spec §2.8).
-PTYPE_FIXED = 0
-PTYPE_MOVING = 1
-PTYPE_FLOATING = 2
-PTYPE_FLUID = 3
-PTYPE_NAMES = ("fixed", "moving", "floating", "fluid")
 
 # File codes of the titles (spec §1.3).
 CODE_PART = "JPartDataBi4"
@@ -112,12 +106,12 @@ class MkBlock:
 
     @property
     def ptype(self) -> int:
-        """Type code of the block's particles (PTYPE_*)."""
-        return PTYPE_NAMES.index(self.kind.lower())
+        """Type code of the block's particles (``dsph.constants.TYPE_*``)."""
+        return TYPE_CODE[self.kind.lower()]
 
 
 def particle_types(idp: np.ndarray, nfixed: int, nmoving: int, nfloat: int, nfluid: int) -> np.ndarray:
-    """Type code (PTYPE_*) of every particle from its Idp (spec §2.8).
+    """Type code (``dsph.constants.TYPE_*``) of every particle from its Idp (spec §2.8).
 
     ``[0, Nfixed)`` fixed, then ``Nmoving`` moving, ``Nfloat`` floating, the rest up to Np fluid.
     """
@@ -139,7 +133,7 @@ def particle_type_mk(idp: np.ndarray, blocks: Sequence[Any]) -> tuple[np.ndarray
     blocks = sorted(blocks, key=lambda b: b.begin)
     begins = np.array([b.begin for b in blocks], dtype=np.int64)
     ends = begins + np.array([b.count for b in blocks], dtype=np.int64)
-    ptypes = np.array([PTYPE_NAMES.index(b.kind.lower()) for b in blocks], dtype=np.uint8)
+    ptypes = np.array([TYPE_CODE[b.kind.lower()] for b in blocks], dtype=np.uint8)
     mks = np.array([b.mk for b in blocks], dtype=np.uint16)
     idp = np.asarray(idp, dtype=np.int64)
     k = np.searchsorted(begins, idp, side="right") - 1
@@ -299,7 +293,7 @@ class PartData:
 
     @property
     def ptype(self) -> np.ndarray:
-        """Type code (PTYPE_*: 0 fixed, 1 moving, 2 floating, 3 fluid) per particle (spec §2.8)."""
+        """Type code (``dsph.constants.TYPE_*``: 0 fixed ... 3 fluid) per particle (spec §2.8)."""
         h = self.head
         return particle_types(self.idp, h.case_nfixed, h.case_nmoving, h.case_nfloat, h.case_nfluid)
 

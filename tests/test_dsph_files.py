@@ -14,6 +14,7 @@ from conftest import FIXTURES
 
 import dsph
 from dsph import files as F
+from dsph.constants import TYPE_FIXED, TYPE_FLUID, TYPE_MOVING
 from dsph.errors import DsphError
 
 SOLVER = FIXTURES / "solver"
@@ -159,7 +160,7 @@ def test_type_mk_mapping_from_block_table():
     ptype, mk = F.particle_type_mk(idp, blocks)
     assert ptype.tolist() == [3, 0, 0, 1, 1, 3] and mk.tolist() == [1, 11, 11, 12, 12, 1]
     assert F.particle_types(idp, 6, 4, 0, 5).tolist() == ptype.tolist()
-    assert [b.ptype for b in blocks] == [F.PTYPE_FLUID, F.PTYPE_FIXED, F.PTYPE_MOVING]
+    assert [b.ptype for b in blocks] == [TYPE_FLUID, TYPE_FIXED, TYPE_MOVING]
     with pytest.raises(DsphError, match="Idp 15 lies in no Mk block"):
         F.particle_type_mk(np.array([15]), blocks)
     with pytest.raises(DsphError, match="Idp 15 is not below Np=15"):
