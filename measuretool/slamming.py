@@ -9,7 +9,8 @@ r"""Slamming coefficient and penetration for bodies entering water (pydsph extra
 and the non-dimensional penetration :math:`vt/r` with :math:`t` counted from the contact time
 :math:`t_0` (``-contact:t0``, or the time at which the body's lowest particle reaches the still
 water level: the highest fluid particle of the first part, or ``-swl:z``). Both are the usual
-water-entry scalings (von Karman / Wagner: :math:`C_s=\pi` at first contact of a 2-D cylinder).
+water-entry scalings (von Karman / Wagner: :math:`C_s=\pi` at first contact of a 2-D cylinder),
+computed by :mod:`dsph.slamming`.
 """
 from __future__ import annotations
 
@@ -18,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dsph.errors import DsphError
+from dsph.slamming import slamming_coefficient, submergence
 from dsph.toolargs import Option
 
 
@@ -42,16 +44,13 @@ class Scaling:
 
     def cs(self, fz: np.ndarray, dim: int) -> np.ndarray:
         """Slamming coefficient of the vertical force ``fz`` (N/m in 2-D, N in 3-D)."""
-        denom = self.rho * self.v ** 2 * self.r
-        if dim == 3:
-            if self.length is None:
-                raise DsphError("a 3-D case needs the body length: -cs:rho:v:r:L", element="-cs")
-            denom *= self.length
-        return np.asarray(fz, dtype=np.float64) / denom
+        if dim == 3 and self.length is None:
+            raise DsphError("a 3-D case needs the body length: -cs:rho:v:r:L", element="-cs")
+        return slamming_coefficient(fz, self.rho, self.v, self.r, self.length if dim == 3 else 1.0)
 
     def penetration(self, t: np.ndarray, t0: float) -> np.ndarray:
         """:math:`v(t-t_0)/r`."""
-        return self.v * (np.asarray(t, dtype=np.float64) - t0) / self.r
+        return submergence(t, t0, self.v, self.r)
 
 
 def contact_time(times: np.ndarray, zlow: np.ndarray, swl: float, v: float) -> float:

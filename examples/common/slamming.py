@@ -12,30 +12,12 @@ import math
 
 import numpy as np
 
+from dsph.slamming import slamming_coefficient, submergence  # noqa: F401 (re-exported)
+
 #: von Karman wedge coefficient F tan^2(beta)/(rho V^3 t) = pi (flat-plate added mass, c = Vt/tan b).
 WEDGE_VON_KARMAN = math.pi
 #: Wagner wedge coefficient = pi^3/4 (wetted half-width c = (pi/2) Vt/tan b).
 WEDGE_WAGNER = math.pi ** 3 / 4
-
-
-def slamming_coefficient(force: np.ndarray, rho: float, v: float, r: float,
-                         length: float = 1.0) -> np.ndarray:
-    r"""Cylinder slamming coefficient :math:`C_S = F_z / (\rho v^2 r L)`.
-
-    ``force`` is the vertical force on the body (N; per unit length in 2-D, then ``length`` = 1),
-    positive upwards (against the entry). Equal to :math:`F/(\tfrac12 \rho v^2 D)` per unit length
-    (refdata ``cylinder_cs_campbell_weynberg_1980.csv`` header).
-    """
-    return np.asarray(force, dtype=float) / (rho * v * v * r * length)
-
-
-def submergence(t: np.ndarray, t_contact: float, v: float, r: float) -> np.ndarray:
-    r"""Non-dimensional submergence :math:`vt/r` with t counted from the geometric contact.
-
-    For the forced entry the contact is at :math:`t_0 = \mathrm{gap}/v` (bottom ``gap`` above the
-    still water at t = 0); negative before contact.
-    """
-    return v * (np.asarray(t, dtype=float) - t_contact) / r
 
 
 def froude(v: float, diameter: float, g: float = 9.81) -> float:
