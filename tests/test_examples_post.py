@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from lxml import etree
 
 from conftest import EXAMPLES, FIXTURES, REFDATA
 
@@ -26,33 +27,25 @@ PY = sys.executable
 
 
 def write_case_xml(run: Path, uservars: dict[str, float], data2d: bool = True) -> None:
-    """A Case.xml with the <constants>, <particles> and <uservars> parts GenCase writes.
-
-    Constants as GenCase derives them (gencase-xml.md 2.1) for dp 0.01, coefh 1.2, cs0 100 m/s.
+    """A GenCase Case.xml (the cylinder_entry_2d fixture's) with these <uservars> and the constants
+    GenCase derives (gencase-xml.md 2.1) for dp 0.01, coefh 1.2, cs0 100 m/s.
     """
     h = 1.2 * (2 if data2d else 3) ** 0.5 * 0.01
     b = 100.0 ** 2 * 1000 / 7
-    vars_xml = "\n".join(f'            <varnum name="{k}" value="{v:g}" />' for k, v in uservars.items())
+    tree = etree.parse(str(FIXTURES / "gencase" / "cylinder_entry_2d" / "Case.xml"))
+    const = tree.find("execution/constants")
+    values = {"data2d": "true" if data2d else "false", "rhop0": "1000", "gamma": "7", "dp": "0.01",
+              "h": f"{h:.11g}", "b": f"{b:.11g}"}
+    for tag, value in values.items():
+        const.find(tag).set("value", value)
+    for axis, g in zip("xyz", ("0", "0", "-9.81")):
+        const.find("gravity").set(axis, g)
+    user = tree.find("execution/uservars")
+    user.clear()
+    for k, v in uservars.items():
+        etree.SubElement(user, "varnum", name=k, value=f"{v:g}")
     run.mkdir(parents=True, exist_ok=True)
-    (run / "Case.xml").write_text(f"""<?xml version="1.0" encoding="UTF-8" ?>
-<case app="GenCase v5.4.354.01 (07-04-2025)">
-    <execution>
-        <particles np="10" nb="4" nbf="2" mkboundfirst="10" mkfluidfirst="1" />
-        <constants>
-            <data2d value="{'true' if data2d else 'false'}" />
-            <gravity x="0" y="0" z="-9.81" units_comment="m/s^2" />
-            <rhop0 value="1000" units_comment="kg/m^3" />
-            <gamma value="7" />
-            <dp value="0.01" units_comment="metres (m)" />
-            <h value="{h:.11g}" units_comment="metres (m)" />
-            <b value="{b:.11g}" units_comment="Pascal (Pa)" />
-        </constants>
-        <uservars>
-{vars_xml}
-        </uservars>
-    </execution>
-</case>
-""")
+    tree.write(str(run / "Case.xml"), xml_declaration=True, encoding="UTF-8")
 
 
 def write_force_gauge(path: Path, t: np.ndarray, fz: np.ndarray) -> None:

@@ -1,6 +1,7 @@
 """Readers for the files a study run leaves behind and for the reference data.
 
-* ``Case.xml`` (GenCase output): ``<uservars>`` exported variables and ``<constants>``;
+* ``Case.xml`` (GenCase output, through the Case.xml model :mod:`dsph.casexml`): ``<uservars>``
+  exported variables and ``<constants>``;
 * in-run gauge CSVs of the solver (``GaugesForce_<name>.csv``, ``GaugesSWL_<name>.csv``);
 * tool CSVs: ComputeForces, FloatingInfo ``<base>_mk<mk>.csv``, MeasureTool ``<base>_<Var>.csv``,
   PartVTK ``<base>_NNNN.csv``;
@@ -16,7 +17,8 @@ import io
 from pathlib import Path
 
 import pandas as pd
-from lxml import etree
+
+from dsph.casexml import read_casexml
 
 REF_DIR = Path(__file__).resolve().parent / "ref"
 
@@ -60,25 +62,21 @@ def read_case_xml(path: str | Path) -> dict[str, float]:
     """Exported variables (``<uservars><varnum>``) and constants of a GenCase ``Case.xml``.
 
     Constants come under their element name (``dp``, ``h``, ``b``, ``rhop0``, ``gamma``,
-    ``massfluid``...; ``data2d`` as 1.0/0.0), gravity as ``gravity_z``; user variables under their
-    own name; the particle totals of ``<particles>`` as ``np``, ``nb``, ``nbf``.
+    ``massfluid``...; ``data2d`` as 1.0/0.0), gravity as ``gravity_x/y/z``; user variables under
+    their own name; the particle totals of ``<particles>`` as ``np``, ``nb``, ``nbf``. The file is
+    read by the Case.xml model, :func:`dsph.casexml.read_casexml` (bad files: one-line DsphError).
     """
-    tree = etree.parse(str(path), etree.XMLParser(resolve_entities=False, no_network=True))
-    out: dict[str, float] = {}
-    for el in tree.iterfind(".//execution/constants/*"):
-        value = el.get("value")
+    case = read_casexml(path)
+    c = case.constants
+    out: dict[str, float] = {"data2d": 1.0 if c.data2d else 0.0}
+    for name in ("data2dposy", "cflnumber", "gamma", "rhop0", "eps", "dp", "h", "b", "massbound",
+                 "massfluid"):
+        value = getattr(c, name)
         if value is not None:
-            word = value.strip().lower()
-            out[el.tag] = 1.0 if word == "true" else 0.0 if word == "false" else float(value)
-        elif el.tag == "gravity":
-            for axis in "xyz":
-                out[f"gravity_{axis}"] = float(el.get(axis))
-    particles = tree.find(".//execution/particles")
-    if particles is not None:
-        for key in ("np", "nb", "nbf"):
-            out[key] = float(particles.get(key))
-    for el in tree.iterfind(".//execution/uservars/varnum"):
-        out[el.get("name")] = float(el.get("value"))
+            out[name] = float(value)
+    out.update({f"gravity_{axis}": float(g) for axis, g in zip("xyz", c.gravity)})
+    out.update(np=float(case.np), nb=float(case.nb), nbf=float(case.nbf))
+    out.update({k: v for k, v in case.uservars_values().items() if isinstance(v, float)})
     return out
 
 
