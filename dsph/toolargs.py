@@ -17,7 +17,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterable, Sequence
 
-import numba
 import numpy as np
 
 from dsph.errors import DsphError
@@ -183,25 +182,12 @@ class CommonOptions:
     """Options every tool takes: ``-csvsep:0|1``, ``-createdirs:0|1`` and ``-threads:n`` (spec §4.1).
 
     ``sep`` is the CSV separator (``;`` by default, ``,`` with ``-csvsep:1``); ``createdirs``
-    creates the folders of the output files (default, as DsphConfig ``createdirs=1``).
+    creates the folders of the output files (default, as DsphConfig ``createdirs=1``). The rows that
+    fill it are :func:`dsph.tooloptions.common_rows`.
     """
 
     sep: str = ";"
     createdirs: bool = True
-
-    def parse(self, opt: Option) -> bool:
-        """Take one of these options; False when ``opt`` is not one."""
-        if opt.name == "csvsep":
-            self.sep = "," if opt.flag() else ";"
-        elif opt.name == "createdirs":
-            self.createdirs = opt.flag()
-        elif opt.name == "threads":
-            n = int(opt.number(0, int))
-            if n > 0:
-                numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
-        else:
-            return False
-        return True
 
     def make_dirs(self, *paths: Path | None) -> None:
         """Create the parent folder of every output path given (None entries are skipped)."""

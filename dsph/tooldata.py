@@ -16,14 +16,13 @@ from dsph.casexml import CaseXml, ParticleBlock, read_casexml
 from dsph.constants import TYPE_CODE
 from dsph.errors import DsphError
 from dsph.files import MkBlock, PartHead, read_part_head
-from dsph.toolargs import Option, OptionReader, parse_int_list
 
 _PART_NAME = re.compile(r"Part_(\d{4,})\.bi4$")
 
 
 @dataclass
 class DataSource:
-    """Input options; :meth:`parse` takes them one by one, :meth:`parts` lists the files."""
+    """Input options (rows of :func:`dsph.tooloptions.input_rows`); :meth:`parts` lists the files."""
 
     dirdata: Path | None = None
     filedata: Path | None = None
@@ -33,24 +32,6 @@ class DataSource:
     files: np.ndarray | None = None
     _head: PartHead | None = field(default=None, repr=False)
     _xml: CaseXml | None = field(default=None, repr=False)
-
-    def parse(self, opt: Option, reader: OptionReader) -> bool:
-        """Take one input option; False when ``opt`` is not one."""
-        if opt.name in ("dirdata", "dirin"):
-            self.dirdata = Path(reader.path(opt))
-        elif opt.name == "filedata":
-            self.filedata = Path(reader.path(opt))
-        elif opt.name == "filexml":
-            self.filexml = reader.path(opt)
-        elif opt.name == "first":
-            self.first = int(opt.number(0, int))
-        elif opt.name == "last":
-            self.last = int(opt.number(0, int))
-        elif opt.name == "files":
-            self.files = parse_int_list(opt)
-        else:
-            return False
-        return True
 
     @property
     def folder(self) -> Path:

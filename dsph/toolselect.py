@@ -2,7 +2,8 @@
 
 Spec §4.3 (PartVTK filters, also used by MeasureTool §4.4 and ComputeForces §4.5). A particle is
 kept when it passes every filter given. Types are the codes of spec §2.8: 0 fixed, 1 moving,
-2 floating, 3 fluid; ``bound`` stands for fixed+moving+floating.
+2 floating, 3 fluid; ``bound`` stands for fixed+moving+floating. The options that fill a
+:class:`ParticleFilter` are rows of :mod:`dsph.tooloptions` (:func:`dsph.tooloptions.filter_rows`).
 """
 from __future__ import annotations
 
@@ -12,10 +13,10 @@ import numpy as np
 
 from dsph.constants import BLOCK_KINDS, TYPE_CODE
 from dsph.errors import DsphError
-from dsph.toolargs import Option, parse_int_list, parse_plus_minus
 
 TYPE_NAMES = list(BLOCK_KINDS)
-_TYPE_GROUPS = {"bound": ["fixed", "moving", "floating"]}
+#: Names that stand for several types in ``-onlytype`` lists (``all`` is every type).
+TYPE_GROUPS = {"bound": ["fixed", "moving", "floating"]}
 
 
 @dataclass
@@ -29,29 +30,6 @@ class ParticleFilter:
     posmax: np.ndarray | None = None
     velmin: float | None = None
     velmax: float | None = None
-
-    def parse(self, opt: Option) -> bool:
-        """Take one ``-only*`` option; False when ``opt`` is not a filter option."""
-        if opt.name == "onlytype":
-            self.types = parse_plus_minus(opt, TYPE_NAMES, self.types, _TYPE_GROUPS)
-            if not self.types:
-                raise opt.fail("the type list selects no particle type")
-        elif opt.name == "onlymk":
-            self.mks = parse_int_list(opt)
-        elif opt.name == "onlyid":
-            self.ids = parse_int_list(opt)
-        elif opt.name == "onlypos":
-            v = np.array(opt.numbers(6))
-            self.posmin, self.posmax = v[:3], v[3:]
-            if np.any(self.posmin > self.posmax):
-                raise opt.fail("expected xmin:ymin:zmin:xmax:ymax:zmax with each min <= max")
-        elif opt.name == "onlyvel":
-            self.velmin, self.velmax = opt.numbers(2)
-            if self.velmin > self.velmax:
-                raise opt.fail("expected vmin:vmax with vmin <= vmax")
-        else:
-            return False
-        return True
 
     def check_mks(self, mk_types: dict[int, int]) -> None:
         """Fail when an asked mk does not exist or none of them has a selected type.

@@ -9,6 +9,7 @@ from the Part file constants; ``Type`` and ``Mk`` from the Idp ranges of the Mk 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Iterable, Sequence
 
 import numpy as np
 
@@ -56,17 +57,26 @@ INTERACTION_VARS = ("ace", "vor")
 _NOT_SUPPORTED = {"energy", "enkin", "enpot", "enint", "entot", "zone"}
 
 
-def parse_vars(opt: Option, current: list[str]) -> list[str]:
-    """Apply one ``-vars:`` list to the current selection (spec §4.3)."""
+def parse_vars(opt: Option, current: list[str], known: Sequence[str] | None = None,
+               not_computed: Iterable[str] = _NOT_SUPPORTED, tool: str = "PartVTK",
+               groups: dict[str, Sequence[str]] | None = None) -> list[str]:
+    """Apply one ``-vars:`` list to the current selection (spec §4.3).
+
+    ``known``: the tool's variables (default PartVTK's, :data:`VARIABLES`, with ``all`` the plain
+    Part-file ones); a name of ``not_computed`` is refused as needing an interaction ``tool`` does
+    not compute.
+    """
+    if known is None:
+        known = list(VARIABLES)
+        # "all" keeps its meaning of the plain Part-file variables: ace/vor (an SPH interaction) are
+        # computed only when named [I: the real tool's "all" was not observed with them].
+        groups = {"all": [k for k in VARIABLES if k not in INTERACTION_VARS]}
     for tok in opt.text.split(","):
         name = tok.strip().lower().lstrip("+-")
-        if name in _NOT_SUPPORTED:
+        if name in not_computed:
             raise opt.fail(f"variable {name!r} needs the particle interaction, which pydsph's "
-                           f"PartVTK does not compute; available: {', '.join(VARIABLES)}")
-    # "all" keeps its meaning of the plain Part-file variables: ace/vor (an SPH interaction) are
-    # computed only when named [I: the real tool's "all" was not observed with them].
-    plain = [k for k in VARIABLES if k not in INTERACTION_VARS]
-    return parse_plus_minus(opt, list(VARIABLES), current, groups={"all": plain})
+                           f"{tool} does not compute; available: {', '.join(known)}")
+    return parse_plus_minus(opt, list(known), current, groups=groups)
 
 
 def particle_columns(part, ptype: np.ndarray, mk: np.ndarray | None, keep: np.ndarray,

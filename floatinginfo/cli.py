@@ -79,12 +79,12 @@ def build_tables(opts: Options) -> dict[Path, Table]:
         raise DsphError("Part_Head.ibi4 not found (needed for the motion and penetration columns)", head_path)
     mks = [int(m) + fi.head.mk_bound_first for m in fi.head.mkbound]
     sel = list(range(len(mks)))
-    if opts.onlymk is not None:
-        bad = [m for m in opts.onlymk if m not in mks]
+    if opts.mks is not None:
+        bad = [m for m in opts.mks if m not in mks]
         if bad:
             raise DsphError(f"mk {','.join(map(str, bad))} is not a floating body (floating mk: "
                             f"{','.join(map(str, mks))})", fpath, element="-onlymk")
-        sel = [k for k in sel if mks[k] in opts.onlymk]
+        sel = [k for k in sel if mks[k] in opts.mks]
     recs = [p for p in fi.parts if opts.source.selects(int(p.cpart))]
     if not recs:
         raise DsphError("no PART in the selected range", fpath, element="-first/-last/-files")

@@ -23,7 +23,9 @@ from dsph.eos import tait_pressure
 from dsph.errors import DsphError, cli_entry
 from dsph.files import read_part
 from dsph.kernels import KernelConstants
-from dsph.toolargs import CommonOptions, OptionReader, parse_plus_minus, tool_main
+from dsph.toolargs import CommonOptions, Option, parse_plus_minus, tool_main
+from dsph.tooloptions import (ToolOption, common_rows, filter_rows, input_rows, interaction_rows,
+                              kernel_sum_rows, set_number, set_path, table, vars_row)
 from dsph.tooldata import DataSource
 from dsph.toolselect import ParticleFilter
 from dsph.toolvars import VARIABLES, particle_mass
@@ -31,7 +33,7 @@ from measuretool.elevation import HVARS, HvarsCsv
 from measuretool.csvout import MeasureCsv
 from measuretool.interpolate import kernel_sums, shepard
 from measuretool.points import PointSet, parse_points_def, read_points_file, read_points_pos
-from dsph.interaction import interaction_kernel
+from dsph.interaction import InteractionOptions, interaction_kernel
 from measuretool.track import Tracker
 
 PROG = "measuretool"
@@ -45,17 +47,6 @@ DEFAULT_VARS = ["vel", "rhop", "press"]
 # Columns of the particle value matrix that is interpolated.
 _SOURCES = ["vel.x", "vel.y", "vel.z", "rhop", "press", "mass", "vol"]
 
-USAGE = """usage: measuretool -dirdata <dir> | -filedata <file.bi4> [-first:n] [-last:n] [-files:list]
-         -points <file> | -pointsdef:<def> | -pointspos <file.csv>  [-trackmk:mk]
-         [-onlytype:list] [-onlymk:list] [-onlyid:list] [-onlypos:...] [-onlyvel:vmin:vmax]
-         [-vars:list] [-elevation[:threshold]] [-hvars:list]
-         [-kclimit:f] [-kcdummy:f] [-kcusedummy:0|1] [-distinter_2h:f] [-distinter:d]
-         -savecsv <base> [-savevtk <base>] [-csvsep:0|1] [-createdirs:0|1] [-threads:n]
-vars: vel, vel.x, vel.y, vel.z, vel.m, rhop, press, mass, vol, kcorr (default vel,rhop,press)
-hvars: eta, eta1, bottom, depthsum, depthmax, depthfirst, depthlast
-"""
-
-
 @dataclass
 class Config:
     source: DataSource = field(default_factory=DataSource)
@@ -67,8 +58,7 @@ class Config:
     kclimit: float | None = None
     kcdummy: float = 0.0
     kcusedummy: bool = True
-    distinter_2h: float | None = None
-    distinter: float | None = None
+    interaction: InteractionOptions = field(default_factory=InteractionOptions)
     elevation: bool = False
     elev_threshold: float | None = None
     hvars: list[str] = field(default_factory=list)
@@ -77,41 +67,56 @@ class Config:
     common: CommonOptions = field(default_factory=CommonOptions)
 
 
+def _elevation(cfg: Config, opt: Option, reader) -> None:
+    cfg.elevation = True
+    cfg.elev_threshold = float(opt.number()) if opt.values else None
+
+
+def _hvars(cfg: Config, opt: Option, reader) -> None:
+    cfg.hvars = parse_plus_minus(opt, list(HVARS), cfg.hvars, {})
+
+
+def _save_base(path: str) -> Path:
+    p = Path(path)
+    return p.with_suffix("") if p.suffix.lower() in (".csv", ".vtk") else p
+
+
+_PTS, _OUT = "Measuring points", "Output"
+OPTIONS = table(PROG, """-dirdata <dir> | -filedata <file.bi4> [input options]
+    -points <file> | -pointsdef:<def> | -pointspos <file.csv> [options] -savecsv <base>""",
+    "Particle data interpolated at points (Shepard-corrected kernel sums), with DualSPHysics "
+    "MeasureTool's command line.", [
+        input_rows(),
+        ToolOption("points", " <file>", "points file (POINTS, POINTSLIST, POINTSENDLIST, MOVE, SCALE, "
+                   "ROTATEAXIS, RESET)", set_path("points", read_points_file), group=_PTS),
+        ToolOption("pointsdef", ":<def>", "the points inline: pt=x:y:z,ptls[x=x0:dx:nx,...],"
+                   "ptels[x=x0:dx:xend,...]",
+                   lambda cfg, opt, reader: setattr(cfg, "points", parse_points_def(opt.text)), group=_PTS),
+        ToolOption("pointspos", " <file.csv>", "the point positions of every part (one line per part)",
+                   set_path("pointspos", read_points_pos), group=_PTS),
+        ToolOption("trackmk", ":<mk>", "the points move with the body of this mk",
+                   set_number("trackmk", int), group=_PTS),
+        filter_rows(),
+        vars_row(list(MVARS), DEFAULT_VARS, group=_OUT,
+                 default=f"{','.join(DEFAULT_VARS)}; none with -elevation"),
+        ToolOption("elevation", "[:<threshold>]", "the free-surface elevation on every vertical line of "
+                   "points: <base>_Elevation.csv", _elevation, default="threshold 0.4 in 2-D, 0.5 in 3-D",
+                   group=_OUT),
+        ToolOption("hvars", ":<list>", f"more free-surface values ({', '.join(HVARS)}); implies "
+                   "-elevation", _hvars, group=_OUT),
+        ToolOption("savecsv", " <base>", "<base>_<Var>.csv per variable and <base>_PointsDef.vtk",
+                   set_path("savecsv", _save_base), group=_OUT),
+        ToolOption("savevtk", " <base>", "<base>_NNNN.vtk per part: the points with the variables",
+                   set_path("savevtk", _save_base), group=_OUT),
+        kernel_sum_rows(kclimit={"default": "0.5"}),
+        interaction_rows("distinter_2h", "distinter", group="Interpolation"),
+        common_rows(),
+    ], notes="-vars kcorr is the kernel sum at the point; the others are interpolated particle values.")
+
+
 def parse_args(argv: list[str]) -> Config:
     """The configuration of one run from MeasureTool options."""
-    cfg = Config()
-    reader = OptionReader(argv)
-    for opt in reader:
-        if cfg.source.parse(opt, reader) or cfg.filter.parse(opt) or cfg.common.parse(opt):
-            continue
-        name = opt.name
-        if name == "points":
-            cfg.points = read_points_file(reader.path(opt))
-        elif name == "pointsdef":
-            cfg.points = parse_points_def(opt.text)
-        elif name == "pointspos":
-            cfg.pointspos = read_points_pos(reader.path(opt))
-        elif name == "trackmk":
-            cfg.trackmk = int(opt.number(0, int))
-        elif name == "vars":
-            cfg.vars = parse_plus_minus(opt, list(MVARS), cfg.vars if cfg.vars is not None else DEFAULT_VARS)
-        elif name == "elevation":
-            cfg.elevation = True
-            cfg.elev_threshold = float(opt.number()) if opt.values else None
-        elif name == "hvars":
-            cfg.hvars = parse_plus_minus(opt, list(HVARS), cfg.hvars, {})
-        elif name in ("kclimit", "kcdummy", "distinter_2h", "distinter"):
-            value = float(opt.number())
-            if value < 0 or (name == "distinter_2h" and value == 0):
-                raise opt.fail("expected a positive value")
-            setattr(cfg, name, value)
-        elif name == "kcusedummy":
-            cfg.kcusedummy = opt.flag()
-        elif name in ("savecsv", "savevtk"):
-            p = Path(reader.path(opt))
-            setattr(cfg, name, p.with_suffix("") if p.suffix.lower() in (".csv", ".vtk") else p)
-        else:
-            raise opt.fail("see measuretool -h")
+    cfg = OPTIONS.parse(Config(), argv)
     if cfg.points is None and cfg.pointspos is None:
         raise DsphError("no measuring points: give -points <file>, -pointsdef:<def> or -pointspos <file>")
     if cfg.savecsv is None and cfg.savevtk is None:
@@ -217,7 +222,7 @@ def run(cfg: Config) -> None:
     blocks = cfg.source.blocks()
     first = read_part(parts[0][1], blocks)
     dim = 2 if first.head.data2d else 3
-    kernel = interaction_kernel(first.head.h, dim, cfg.distinter_2h, cfg.distinter)
+    kernel = interaction_kernel(first.head.h, dim, cfg.interaction.distinter_2h, cfg.interaction.distinter)
     pointset = (cfg.points if cfg.points is not None
                 else PointSet(cfg.pointspos[0], [(0, cfg.pointspos.shape[1])]))
     base = cfg.savecsv if cfg.savecsv is not None else cfg.savevtk
@@ -262,7 +267,7 @@ def run(cfg: Config) -> None:
 @cli_entry(PROG)
 def main(argv: list[str]) -> int:
     """Entry point of ``measuretool`` (console script and ``python -m measuretool``)."""
-    return tool_main(argv, USAGE, lambda a: run(parse_args(a)))
+    return tool_main(argv, OPTIONS.help(), lambda a: run(parse_args(a)))
 
 
 if __name__ == "__main__":

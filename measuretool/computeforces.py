@@ -39,7 +39,9 @@ from dsph.eos import tait_pressure
 from dsph.errors import DsphError, cli_entry
 from dsph.files import PartData, read_float_info, read_part
 from dsph.kernels import KernelConstants
-from dsph.toolargs import CommonOptions, OptionReader, tool_main
+from dsph.toolargs import CommonOptions, Option, tool_main
+from dsph.tooloptions import (ToolOption, common_rows, filter_rows, input_rows, interaction_rows,
+                              set_number, set_path, table)
 from dsph.tooldata import DataSource
 from dsph.interaction import InteractionOptions, case_physics, interaction_kernel
 from dsph.toolselect import ParticleFilter
@@ -51,18 +53,6 @@ from measuretool.moments import (MOMENT_OPTIONS, BodyFrame, MomentSpec, moment_c
 from measuretool.slamming import Scaling, contact_time
 
 PROG = "computeforces"
-
-USAGE = """usage: computeforces -dirdata <dir> | -filedata <file.bi4> [-first:n] [-last:n] [-files:list]
-         [-filexml <Case.xml>|AUTO] -onlymk:list | -onlyid:list | -onlypos:... [-onlytype:list]
-         [-viscoauto] [-viscoart:v[:vbf]] [-viscolam:v[:vbf]] [-gravity:x:y:z]
-         [-distinter_2h:f] [-distinter:d] [-cs:rho:v:r[:L]] [-contact:t0] [-swl:z]
-         [-momentaxis:x1:y1:z1:x2:y2:z2] [-momentaxisin|-momentaxisex:x1:y1:z1:x2:y2:z2[:name]]
-         [-momentin_xyz:x:y:z] [-momentex_xyz:x:y:z]
-         -savecsv <file> [-saveascii <file>] [-savevtk <base>] [-csvsep:0|1] [-threads:n]
-       computeforces -gaugecsv <GaugesForce_x.csv> -cs:rho:v:r[:L] -contact:t0 -savecsv <file>
-"""
-_UNSUPPORTED = ("balance", "onlyposfile", "onlyidfile", "onlyzone")
-
 
 @dataclass
 class Config:
@@ -81,35 +71,58 @@ class Config:
     common: CommonOptions = field(default_factory=CommonOptions)
 
 
+def _selects_boundary(cfg: Config, opt: Option, reader) -> None:
+    cfg.selected |= opt.name in ("onlymk", "onlyid", "onlypos")
+
+
+def _moment(cfg: Config, opt: Option, reader) -> None:
+    for spec in parse_moment(opt, len(cfg.moments)):
+        if any(m.name == spec.name for m in cfg.moments):
+            raise opt.fail(f"a moment named {spec.name} is already defined")
+        cfg.moments.append(spec)
+
+
+_SEL = "Selection of the boundary particles (-onlymk, -onlyid or -onlypos needed)"
+_MOM, _CS, _OUT = "Moments of the force", "Slamming (pydsph extras)", "Output"
+_SELECT = {"then": _selects_boundary}
+_MOMENTS = {
+    "momentaxis": (":<x1:y1:z1:x2:y2:z2>", "moment about the axis p1->p2 moving with the body (old form)"),
+    "momentaxisin": (":<x1:y1:z1:x2:y2:z2>[:<name>]", "moment about the axis p1->p2 moving with the body"),
+    "momentaxisex": (":<x1:y1:z1:x2:y2:z2>[:<name>]", "moment about the axis p1->p2 fixed in space"),
+    "momentin_xyz": (":<x:y:z>", "moments about the x, y, z axes through the point, moving with the body"),
+    "momentex_xyz": (":<x:y:z>", "moments about the x, y, z axes through the point, fixed in space"),
+}
+OPTIONS = table(PROG, """-dirdata <dir> | -filedata <file.bi4> -onlymk:<list> [options] -savecsv <file>
+    -gaugecsv <GaugesForce_x.csv> -cs:rho:v:r[:L] -contact:t0 -savecsv <file>""",
+    "Fluid force on selected boundary particles (SPH momentum equation), with DualSPHysics "
+    "ComputeForces' command line.", [
+        input_rows(),
+        filter_rows(group=_SEL, onlymk=_SELECT, onlyid=_SELECT, onlypos=_SELECT),
+        interaction_rows(),
+        [ToolOption(name, *_MOMENTS[name], _moment, group=_MOM) for name in MOMENT_OPTIONS],
+        ToolOption("cs", ":<rho:v:r>[:<L>]", "adds C_S = Fz/(rho v^2 r L) and vt/r (L: the body length, 3-D)",
+                   lambda cfg, opt, reader: setattr(cfg, "scaling", Scaling.parse(opt)), group=_CS),
+        ToolOption("contact", ":<t0>", "contact time of vt/r", set_number("contact"),
+                   default="when the body's lowest particle reaches the still water", group=_CS),
+        ToolOption("swl", ":<z>", "still-water level", set_number("swl"),
+                   default="the highest fluid particle of the first part", group=_CS),
+        ToolOption("gaugecsv", " <GaugesForce_x.csv>", "add C_S and vt/r to a solver force-gauge CSV "
+                   "(no Part files; needs -cs)", set_path("gaugecsv"), group=_CS),
+        ToolOption("savecsv", " <file>", "the force of every part (.csv added when missing)",
+                   set_path("savecsv"), group=_OUT),
+        ToolOption("saveascii", " <file>", "the same as plain columns", set_path("saveascii"), group=_OUT),
+        ToolOption("savevtk", " <base>", "<base>_NNNN.vtk per part: the selected particles with Ace",
+                   set_path("savevtk"), group=_OUT),
+        common_rows(),
+    ], notes=("Moments: columns <name> [Nm] ([Nm/m] in 2-D) after the force columns, default names "
+              "Moment_iAxis<k> / Moment_eAxis<k>, Moment_iMx ... Moment_eMz."),
+    refused={name: "this ComputeForces option is not implemented by pydsph"
+             for name in ("balance", "onlyposfile", "onlyidfile", "onlyzone")})
+
+
 def parse_args(argv: list[str]) -> Config:
     """The configuration of one run from ComputeForces options."""
-    cfg = Config()
-    reader = OptionReader(argv)
-    for opt in reader:
-        name = opt.name
-        if cfg.source.parse(opt, reader) or cfg.common.parse(opt):
-            continue
-        if cfg.filter.parse(opt):
-            cfg.selected |= name in ("onlymk", "onlyid", "onlypos")
-        elif cfg.interaction.parse(opt):
-            pass
-        elif name == "cs":
-            cfg.scaling = Scaling.parse(opt)
-        elif name == "contact":
-            cfg.contact = float(opt.number())
-        elif name == "swl":
-            cfg.swl = float(opt.number())
-        elif name in MOMENT_OPTIONS:
-            for spec in parse_moment(opt, len(cfg.moments)):
-                if any(m.name == spec.name for m in cfg.moments):
-                    raise opt.fail(f"a moment named {spec.name} is already defined")
-                cfg.moments.append(spec)
-        elif name in ("gaugecsv", "savecsv", "saveascii", "savevtk"):
-            setattr(cfg, name, Path(reader.path(opt)))
-        elif name in _UNSUPPORTED:
-            raise opt.fail("this ComputeForces option is not implemented by pydsph")
-        else:
-            raise opt.fail("see computeforces -h")
+    cfg = OPTIONS.parse(Config(), argv)
     if cfg.savecsv is None and cfg.saveascii is None and cfg.savevtk is None:
         raise DsphError("no output: give -savecsv <file>, -saveascii <file> or -savevtk <base>")
     if cfg.gaugecsv is None and not cfg.selected:
@@ -340,7 +353,7 @@ def run_gauge(cfg: Config) -> None:
 @cli_entry(PROG)
 def main(argv: list[str]) -> int:
     """Entry point of ``computeforces`` (console script and ``python -m measuretool.computeforces``)."""
-    return tool_main(argv, USAGE, lambda a: run(parse_args(a)))
+    return tool_main(argv, OPTIONS.help(), lambda a: run(parse_args(a)))
 
 
 def run(cfg: Config) -> None:

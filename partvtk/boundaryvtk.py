@@ -82,25 +82,16 @@ from dsph.errors import DsphError, cli_entry
 from dsph.files import (FloatInfo, MotionRef, PartHead, read_float_info, read_motion_ref,
                         read_part_head)
 from dsph.rigidfit import fit_rigid_motion
-from dsph.toolargs import CommonOptions, Option, OptionReader, parse_int_list, tool_main
+from dsph.toolargs import CommonOptions, Option, tool_main
+from dsph.toolselect import TYPE_GROUPS
+from dsph.tooloptions import ToolOption, common_rows, filter_rows, input_rows, set_path, table, the_config
 
 PROG = "boundaryvtk"
 
-USAGE = """usage: boundaryvtk -loadvtk <file.vtk>|AutoActual|AutoDp [-loadvtk ...] [-filexml <Case.xml>]
-                   [-motiondata <dir>] [-onlymk:list] [-onlytype:list] [-first:n] [-last:n]
-                   [-createdirs:0|1] -savevtk <file.vtk> | -savevtkdata <base>
-  -loadvtk <file>       shapes with an Mk array (GenCase <shapeout>: <Case>__Actual.vtk)
-  -loadvtk AutoActual   <Case>__Actual.vtk beside the case (AutoDp: <Case>__Dp.vtk)
-  -motiondata <dir>     solver data folder (Part_Head, PartMotionRef, PartFloatInfo .ibi4)
-  -onlymk:list          shapes of these Mk (10-15,20)
-  -onlytype:list        shapes of these types (fixed, moving, floating, fluid, bound, all)
-  -savevtk <file>       the selected shapes as loaded
-  -savevtkdata <base>   <base>_NNNN.vtk per PART, moving and floating shapes moved
-"""
 _AUTO = {"autoactual": "Actual", "autodp": "Dp"}
 _CELL_KINDS = ("verts", "lines", "polys", "strips")
 _PART_NAME = re.compile(r"Part_(\d{4,})\.bi4$")
-_TYPE_GROUPS = {"bound": ["fixed", "moving", "floating"], "all": list(BLOCK_KINDS)}
+_TYPE_GROUPS = {**TYPE_GROUPS, "all": list(BLOCK_KINDS)}
 
 
 @dataclass
@@ -132,35 +123,44 @@ def _parse_types(opt: Option) -> list[str]:
     return [k for k in BLOCK_KINDS if k in selected]
 
 
+def _onlytype(cfg: Config, opt: Option, reader) -> None:
+    cfg.types = _parse_types(opt)
+
+
+def _savevtkdata(path: str) -> Path:
+    p = Path(path)
+    return p.with_suffix("") if p.suffix.lower() == ".vtk" else p
+
+
+_IN, _SEL, _OUT = "Input", "Selection of the shapes", "Output"
+OPTIONS = table(PROG, """-loadvtk <file.vtk>|AutoActual|AutoDp [-loadvtk ...] [-motiondata <dir>] [options]
+    -savevtk <file.vtk> | -savevtkdata <base>""",
+    "GenCase's boundary shapes moved as the solver moved the bodies, with DualSPHysics BoundaryVTK's "
+    "command line.", [
+        ToolOption("loadvtk", " <file>|AutoActual|AutoDp", "shapes with an Mk array (GenCase <shapeout>); "
+                   "AutoActual / AutoDp: <Case>__Actual.vtk / <Case>__Dp.vtk beside the case (repeatable)",
+                   lambda cfg, opt, reader: cfg.loadvtk.append(reader.path(opt)), group=_IN),
+        ToolOption("motiondata", " <dir>", "the solver's data folder (Part_Head, PartMotionRef, "
+                   "PartFloatInfo .ibi4)", set_path("motiondata"), group=_IN),
+        ToolOption("filexml", " <Case.xml>", "the case XML: the Mk blocks when the data folder has no "
+                   "Part_Head.ibi4, and where AutoActual looks", set_path("filexml"), group=_IN),
+        input_rows("first", "last", get=the_config, group=_IN),
+        filter_rows("onlymk", get=the_config, group=_SEL,
+                    onlymk={"meaning": "the shapes of these mk (10-15,20)"}),
+        ToolOption("onlytype", ":<list>", "the shapes of these types (fixed, moving, floating, fluid, bound, "
+                   "all); a list starting with '-' starts from all, else from none", _onlytype,
+                   default="all", group=_SEL),
+        ToolOption("savevtk", " <file.vtk>", "the selected shapes as loaded", set_path("savevtk"),
+                   group=_OUT),
+        ToolOption("savevtkdata", " <base>", "<base>_NNNN.vtk per PART, moving and floating shapes moved",
+                   set_path("savevtkdata", _savevtkdata), group=_OUT),
+        common_rows(),
+    ])
+
+
 def parse_args(argv: list[str]) -> Config:
     """The configuration of one run from BoundaryVTK options."""
-    cfg = Config()
-    reader = OptionReader(argv)
-    for opt in reader:
-        if cfg.common.parse(opt):
-            continue
-        if opt.name == "loadvtk":
-            cfg.loadvtk.append(reader.path(opt))
-        elif opt.name == "filexml":
-            cfg.filexml = Path(reader.path(opt))
-        elif opt.name == "motiondata":
-            cfg.motiondata = Path(reader.path(opt))
-        elif opt.name == "onlymk":
-            cfg.mks = parse_int_list(opt)
-        elif opt.name == "onlytype":
-            cfg.types = _parse_types(opt)
-        elif opt.name in ("first", "last"):
-            n = int(opt.number(0, int))
-            if n < 0:
-                raise opt.fail("expected a PART number >= 0")
-            setattr(cfg, opt.name, n)
-        elif opt.name == "savevtk":
-            cfg.savevtk = Path(reader.path(opt))
-        elif opt.name == "savevtkdata":
-            p = Path(reader.path(opt))
-            cfg.savevtkdata = p.with_suffix("") if p.suffix.lower() == ".vtk" else p
-        else:
-            raise opt.fail("see boundaryvtk -h")
+    cfg = OPTIONS.parse(Config(), argv)
     if not cfg.loadvtk:
         raise DsphError("no shapes: give -loadvtk <file.vtk> or -loadvtk AutoActual")
     if cfg.savevtk is None and cfg.savevtkdata is None:
@@ -580,7 +580,7 @@ def run(cfg: Config) -> None:
 @cli_entry(PROG)
 def main(argv: list[str]) -> int:
     """Entry point of ``boundaryvtk`` (console script and ``python -m partvtk.boundaryvtk``)."""
-    return tool_main(argv, USAGE, lambda a: run(parse_args(a)))
+    return tool_main(argv, OPTIONS.help(), lambda a: run(parse_args(a)))
 
 
 if __name__ == "__main__":

@@ -23,6 +23,8 @@ from dsph.errors import DsphError, cli_entry
 from dsph.files import PartData, read_part
 from dsph.interaction import InteractionOptions
 from dsph.toolargs import CommonOptions, Option, OptionReader, tool_main
+from dsph.tooloptions import (ToolOption, common_rows, filter_rows, input_rows, interaction_rows, set_flag,
+                              table, vars_row)
 from dsph.tooldata import DataSource
 from dsph.toolselect import ParticleFilter
 from dsph.toolvars import DEFAULT_VARS, INTERACTION_VARS, VARIABLES, parse_vars, particle_columns
@@ -33,17 +35,6 @@ PROG = "partvtk"
 # Output option -> file extension of its per-part files (None: one file for all parts).
 _OUTPUTS = {"savevtk": ".vtk", "savevtp": ".vtp", "savecsv": ".csv", "saveascii": ".asc",
             "savestatscsv": None}
-
-USAGE = """usage: partvtk -dirdata <dir> | -filedata <file.bi4> [-first:n] [-last:n] [-files:list]
-               [-threads:n] [-csvsep:0|1] [-createdirs:0|1] [-continue:0|1]
-               -savevtk|-savevtp|-savecsv|-saveascii|-savestatscsv <base>
-                   [-onlytype:list] [-onlymk:list] [-onlyid:list] [-onlypos:x0:y0:z0:x1:y1:z1]
-                   [-onlyvel:vmin:vmax] [-vars:list] ...
-               [-viscoauto] [-viscoart:v[:vbf]] [-viscolam:v[:vbf]] [-gravity:x:y:z]
-               [-distinter_2h:f] [-distinter:d]      (for the ace and vor variables)
-vars: idp, vel, vel.x, vel.y, vel.z, vel.m, rhop, mass, vol, press, ace, vor, type, mk
-      (default idp,vel,rhop,press,type; "all" does not include ace and vor)
-"""
 
 
 @dataclass
@@ -77,40 +68,53 @@ def _base(path: str) -> Path:
     return p.with_suffix("") if p.suffix.lower() in (".vtk", ".vtp", ".csv", ".asc") else p
 
 
+def _last_output(cfg: Config, opt: Option) -> Output:
+    """The output a filter or -vars applies to: the last one before it."""
+    if not cfg.outputs:
+        raise opt.fail("filters and -vars must follow the -savevtk/-savecsv option they apply to")
+    return cfg.outputs[-1]
+
+
+def _add_output(cfg: Config, opt: Option, reader: OptionReader) -> None:
+    cfg.outputs.append(Output(opt.name, _base(reader.path(opt))))
+
+
+def _filexml_warning(cfg: Config, opt: Option, reader: OptionReader) -> None:
+    # PartVTK 5.4 ignores it; pydsph reads Mk blocks from it when Part_Head.ibi4 is missing.
+    print("WARNING: -filexml is used only when the data folder has no Part_Head.ibi4")
+
+
+_OUT = "Output (each takes the filters and -vars after it)"
+_FILTERS = "Filters and variables (of the output option before them)"
+OPTIONS = table(PROG, """-dirdata <dir> | -filedata <file.bi4> [input options]
+    -savevtk|-savevtp|-savecsv|-saveascii|-savestatscsv <base> [filters] [-vars:list] ...""",
+    "Part files of a DualSPHysics run to VTK / CSV, with PartVTK's command line.", [
+        input_rows(filexml={"then": _filexml_warning}),
+        ToolOption("continue", "[:0|1]", "write only the per-part files that do not exist yet",
+                   set_flag("keep_existing"), default="0", group="Input"),
+        ToolOption("savevtk", " <base>", "<base>_NNNN.vtk per part (legacy binary VTK, points)", _add_output,
+                   group=_OUT),
+        ToolOption("savevtp", " <base>", "<base>_NNNN.vtp per part and the series <base>.pvd", _add_output,
+                   group=_OUT),
+        ToolOption("savecsv", " <base>", "<base>_NNNN.csv per part and their statistics <base>_stats.csv",
+                   _add_output, group=_OUT),
+        ToolOption("saveascii", " <base>", "<base>_NNNN.asc per part (columns without header)", _add_output,
+                   group=_OUT),
+        ToolOption("savestatscsv", " <base>", "<base>.csv: statistics of every part (no per-part file)",
+                   _add_output, group=_OUT),
+        filter_rows(get=lambda cfg, opt: _last_output(cfg, opt).filter, group=_FILTERS),
+        vars_row(list(VARIABLES), DEFAULT_VARS, parse_vars, get=_last_output, group=_FILTERS),
+        interaction_rows(group="Particle interaction (for the variables ace and vor)"),
+        common_rows(),
+    ], notes='-vars "all" is every variable but ace and vor (they need the particle interaction).')
+
+
 def parse_args(argv: list[str]) -> Config:
     """The configuration of one run from PartVTK options."""
-    cfg = Config()
-    reader = OptionReader(argv)
-    for opt in reader:
-        if cfg.source.parse(opt, reader):
-            if opt.name == "filexml":
-                # PartVTK 5.4 ignores it; pydsph reads Mk blocks from it when Part_Head.ibi4 is missing.
-                print("WARNING: -filexml is used only when the data folder has no Part_Head.ibi4")
-        elif cfg.common.parse(opt):
-            continue
-        elif opt.name == "continue":
-            cfg.keep_existing = opt.flag()
-        elif cfg.interaction.parse(opt):
-            continue
-        elif opt.name in _OUTPUTS:
-            cfg.outputs.append(Output(opt.name, _base(reader.path(opt))))
-        elif opt.name.startswith("only") or opt.name == "vars":
-            _parse_output_option(cfg, opt)
-        else:
-            raise opt.fail("see partvtk -h")
+    cfg = OPTIONS.parse(Config(), argv)
     if not cfg.outputs:
         raise DsphError("no output: give -savevtk, -savevtp, -savecsv, -saveascii or -savestatscsv")
     return cfg
-
-
-def _parse_output_option(cfg: Config, opt: Option) -> None:
-    if not cfg.outputs:
-        raise opt.fail("filters and -vars must follow the -savevtk/-savecsv option they apply to")
-    out = cfg.outputs[-1]
-    if opt.name == "vars":
-        out.vars = parse_vars(opt, out.vars)
-    elif not out.filter.parse(opt):
-        raise opt.fail("see partvtk -h")
 
 
 def _check(cfg: Config) -> None:
@@ -201,7 +205,7 @@ def run(cfg: Config) -> None:
 @cli_entry(PROG)
 def main(argv: list[str]) -> int:
     """Entry point of ``partvtk`` (console script and ``python -m partvtk``)."""
-    return tool_main(argv, USAGE, lambda a: run(parse_args(a)))
+    return tool_main(argv, OPTIONS.help(), lambda a: run(parse_args(a)))
 
 
 if __name__ == "__main__":

@@ -109,37 +109,21 @@ from dsph.constants import TYPE_CODE
 from dsph.eos import tait_pressure
 from dsph.errors import DsphError, cli_entry
 from dsph.files import PartData, read_case_bi4, read_part
-from dsph.interaction import interaction_kernel
+from dsph.interaction import InteractionOptions, interaction_kernel
 from dsph.kernels import KernelConstants, wendland_wab
-from dsph.toolargs import CommonOptions, Option, OptionReader, parse_plus_minus, tool_main
+from dsph.toolargs import CommonOptions, Option, tool_main
+from dsph.tooloptions import (ToolOption, common_rows, filter_rows, input_rows, interaction_rows,
+                              kernel_sum_rows, positive, set_number, set_path, table, vars_row)
 from dsph.tooldata import DataSource
 from dsph.toolselect import ParticleFilter
-from dsph.toolvars import VARIABLES, particle_mass
+from dsph.toolvars import VARIABLES, parse_vars, particle_mass
 
 PROG = "isosurface"
-
-USAGE = """usage: isosurface -dirin <dir> | -casein <case> [-filexml <file|AUTO>] [-first:n] [-last:n]
-                  [-files:list] [-move:x:y:z] [-threads:n]
-                  [-onlytype:list] [-onlymk:list] [-onlypos:xmin:ymin:zmin:xmax:ymax:zmax]
-                  [-vars:list] [-distinter_2h:f] [-distinter:d] [-kclimit:f] [-kcdummy:f]
-                  [-kcusedummy:0|1] [-iso_limits:xmin:ymin:zmin:xmax:ymax:zmax]
-                  [-distnode_dp:f] [-distnode:d] [-createdirs:0|1]
-                  -saveiso <base> [-isovar:mass:v1,v2...]
-                  -saveslice <base> [-slicevec:px:py:pz:vx:vy:vz] [-slice3pt:p1:p2:p3]
-                                    [-slicedata:none|nearest|interpolate]
-  -saveiso <base>    <base>_NNNN.vtk: the fluid surface (mass field = 0.5 * fluid particle mass)
-  -saveslice <base>  <base>_NNNN.vtk: the surface cut by the planes (2-D: the iso-lines)
-types: all, bound, fixed, moving, floating, fluid (default fluid)
-vars: idp, vel, rhop, press, mass, vol, type, mk (default vel)
-"""
 
 #: ``-vars`` names, in output order (PartVTK's order, dsph.toolvars).
 ISO_VARS = [k for k in VARIABLES if k in ("idp", "vel", "rhop", "press", "mass", "vol", "type", "mk")]
 _INTERPOLATED = ("vel", "rhop", "press", "mass", "vol")   # Shepard-interpolated; others: nearest
 _NOT_SUPPORTED_VARS = ("ace", "vor")
-_UNSUPPORTED = ("onlyposfile",)
-# Input options of DataSource / ParticleFilter that IsoSurface does not have.
-_NOT_ISOSURFACE = ("filedata", "onlyid", "onlyvel")
 _SLICEDATA = ("none", "nearest", "interpolate")
 #: The real tool's help (IsoSurface_Help.out): threshold 0.5 * fluid particle mass; kclimit 0.05.
 MASS_THRESHOLD = 0.5
@@ -155,8 +139,7 @@ class Config:
     filter: ParticleFilter = field(default_factory=lambda: ParticleFilter(types=["fluid"]))
     vars: list[str] = field(default_factory=lambda: ["vel"])
     move: np.ndarray | None = None
-    distinter_2h: float | None = None
-    distinter: float | None = None
+    interaction: InteractionOptions = field(default_factory=InteractionOptions)
     kclimit: float = KCLIMIT
     kcdummy: float = 0.0
     kcusedummy: bool = True
@@ -174,13 +157,6 @@ class Config:
 def _base(path: str) -> Path:
     p = Path(path)
     return p.with_suffix("") if p.suffix.lower() == ".vtk" else p
-
-
-def _positive(opt: Option, allow_zero: bool = False) -> float:
-    v = float(opt.number())
-    if not (v > 0 or (allow_zero and v == 0)) or not math.isfinite(v):
-        raise opt.fail("expected a positive value")
-    return v
 
 
 def _limits(opt: Option) -> np.ndarray:
@@ -206,15 +182,6 @@ def _plane_3pt(opt: Option) -> tuple[np.ndarray, np.ndarray]:
     return p1, n / np.linalg.norm(n)
 
 
-def _parse_vars(opt: Option, current: list[str]) -> list[str]:
-    for tok in opt.text.split(","):
-        name = tok.strip().lower().lstrip("+-")
-        if name in _NOT_SUPPORTED_VARS:
-            raise opt.fail(f"variable {name!r} needs the particle interaction, which pydsph's "
-                           f"IsoSurface does not compute; available: {', '.join(ISO_VARS)}")
-    return parse_plus_minus(opt, ISO_VARS, current)
-
-
 def _parse_isovar(opt: Option) -> list[float]:
     if len(opt.values) != 2 or opt.values[0].lower() != "mass":
         raise opt.fail("expected -isovar:mass:<v1,v2,...> (pydsph contours the mass field only)")
@@ -227,51 +194,69 @@ def _parse_isovar(opt: Option) -> list[float]:
     return values
 
 
+def _slicedata(cfg: Config, opt: Option, reader) -> None:
+    mode = opt.text.lower()
+    if mode not in _SLICEDATA:
+        raise opt.fail(f"expected one of {', '.join(_SLICEDATA)}")
+    cfg.slicedata = mode
+
+
+def _setter(attr: str, parse) -> object:
+    """Handler ``cfg.attr = parse(opt)``; ``attr`` a list: appended to."""
+    def handler(cfg: Config, opt: Option, reader) -> None:
+        value = parse(opt)
+        if isinstance(getattr(cfg, attr), list):
+            getattr(cfg, attr).append(value)
+        else:
+            setattr(cfg, attr, value)
+    return handler
+
+
+_UNUSED = "accepted, unused (only the variables ace and vor, which IsoSurface has not, need it)"
+_GRID, _OUT = "Grid of the mass field", "Output"
+OPTIONS = table(PROG, """-dirin <dir> | -casein <case> [options]
+    -saveiso <base> [-isovar:mass:v1,v2...] | -saveslice <base> [-slicevec:...] [-slice3pt:...]""",
+    "The free surface of the fluid (contour of the kernel-interpolated particle mass) as VTK, with "
+    "DualSPHysics IsoSurface's command line.", [
+        input_rows("dirdata", "filexml", "first", "last", "files",
+                   dirdata={"name": "dirin", "aliases": ("dirdata",)}),
+        ToolOption("casein", " <case>", "<case>.bi4 (GenCase output) as PART 0 instead of a data folder; "
+                   "its Mk from -filexml or <case>.xml", set_path("casein"), group="Input"),
+        ToolOption("move", ":<dx:dy:dz>", "shift the particle positions (after the filters)",
+                   _setter("move", lambda opt: np.array(opt.numbers(3))), group="Input"),
+        filter_rows("onlytype", "onlymk", "onlypos", onlytype={"default": "fluid"}),
+        vars_row(ISO_VARS, ["vel"], lambda opt, cur: parse_vars(opt, cur, ISO_VARS, _NOT_SUPPORTED_VARS,
+                                                                  "IsoSurface"), group="Filters"),
+        interaction_rows("viscoart", "viscolam", "gravity", "distinter_2h", "distinter",
+                         group="Kernel", viscoart={"meaning": _UNUSED}, viscolam={"meaning": _UNUSED},
+                         gravity={"meaning": _UNUSED, "default": ""}),
+        kernel_sum_rows(group="Kernel", kclimit={"default": f"{KCLIMIT:g}"}),
+        ToolOption("iso_limits", ":<xmin:ymin:zmin:xmax:ymax:zmax>", "the grid spans this box",
+                   _setter("iso_limits", _limits), default="the particles' box grown by 2h", group=_GRID),
+        ToolOption("distnode_dp", ":<f>", "node distance f x dp",
+                   set_number("distnode_dp", check=positive, expected="expected a positive value"),
+                   default="1", group=_GRID),
+        ToolOption("distnode", ":<d>", "node distance d [m]",
+                   set_number("distnode", check=positive, expected="expected a positive value"), group=_GRID),
+        ToolOption("saveiso", " <base>", "<base>_NNNN.vtk: the surface (mass = 0.5 x fluid particle mass)",
+                   set_path("saveiso", _base), group=_OUT),
+        ToolOption("isovar", ":mass:<v1,v2...>", "contour the mass field at these masses instead",
+                   _setter("isovalues", _parse_isovar), group=_OUT),
+        ToolOption("saveslice", " <base>", "<base>_NNNN.vtk: the surface cut by the planes (2-D: the "
+                   "iso-lines)", set_path("saveslice", _base), group=_OUT),
+        ToolOption("slicevec", ":<px:py:pz:vx:vy:vz>", "a slice plane by a point and its normal (repeatable)",
+                   _setter("planes", _plane_vec), group=_OUT),
+        ToolOption("slice3pt", ":<x1:y1:z1:x2:y2:z2:x3:y3:z3>", "a slice plane by three points (repeatable)",
+                   _setter("planes", _plane_3pt), group=_OUT),
+        ToolOption("slicedata", ":none|nearest|interpolate", "the surface variables on the slices",
+                   _slicedata, default="interpolate", group=_OUT),
+        common_rows(),
+    ], refused={"onlyposfile": "this IsoSurface option is not implemented by pydsph"})
+
+
 def parse_args(argv: list[str]) -> Config:
     """The configuration of one run from IsoSurface options."""
-    cfg = Config()
-    reader = OptionReader(argv)
-    for opt in reader:
-        name = opt.name
-        if name in _NOT_ISOSURFACE:
-            raise opt.fail("see isosurface -h")
-        if cfg.source.parse(opt, reader) or cfg.filter.parse(opt) or cfg.common.parse(opt):
-            continue
-        if name == "casein":
-            cfg.casein = Path(reader.path(opt))
-        elif name == "move":
-            cfg.move = np.array(opt.numbers(3))
-        elif name == "vars":
-            cfg.vars = _parse_vars(opt, cfg.vars)
-        elif name in ("viscoart", "viscolam"):
-            _positive(opt, allow_zero=True)
-        elif name == "gravity":
-            opt.numbers(3)
-        elif name in ("distinter_2h", "distinter", "distnode_dp", "distnode"):
-            setattr(cfg, name, _positive(opt))
-        elif name in ("kclimit", "kcdummy"):
-            setattr(cfg, name, float(opt.number()))
-        elif name == "kcusedummy":
-            cfg.kcusedummy = opt.flag()
-        elif name == "iso_limits":
-            cfg.iso_limits = _limits(opt)
-        elif name == "isovar":
-            cfg.isovalues = _parse_isovar(opt)
-        elif name in ("saveiso", "saveslice"):
-            setattr(cfg, name, _base(reader.path(opt)))
-        elif name == "slicevec":
-            cfg.planes.append(_plane_vec(opt))
-        elif name == "slice3pt":
-            cfg.planes.append(_plane_3pt(opt))
-        elif name == "slicedata":
-            mode = opt.text.lower()
-            if mode not in _SLICEDATA:
-                raise opt.fail(f"expected one of {', '.join(_SLICEDATA)}")
-            cfg.slicedata = mode
-        elif name in _UNSUPPORTED:
-            raise opt.fail("this IsoSurface option is not implemented by pydsph")
-        else:
-            raise opt.fail("see isosurface -h")
+    cfg = OPTIONS.parse(Config(), argv)
     if cfg.saveiso is None and cfg.saveslice is None:
         raise DsphError("no output: give -saveiso <base> and/or -saveslice <base>")
     if cfg.casein is not None and (cfg.source.dirdata is not None or cfg.source.files is not None):
@@ -612,7 +597,7 @@ def process_part(cfg: Config, part: PartData, need_mk: bool, dp_head: float | No
     head = part.head
     dim = 2 if head.data2d else 3
     sel = select(cfg, part, need_mk)
-    kernel = interaction_kernel(head.h, dim, cfg.distinter_2h, cfg.distinter)
+    kernel = interaction_kernel(head.h, dim, cfg.interaction.distinter_2h, cfg.interaction.distinter)
     dp = head.dp if head.dp is not None else dp_head
     if cfg.distnode is not None:
         d = cfg.distnode
@@ -697,7 +682,7 @@ def run(cfg: Config) -> None:
 @cli_entry(PROG)
 def main(argv: list[str]) -> int:
     """Entry point of ``isosurface`` (console script and ``python -m partvtk.isosurface``)."""
-    return tool_main(argv, USAGE, lambda a: run(parse_args(a)))
+    return tool_main(argv, OPTIONS.help(), lambda a: run(parse_args(a)))
 
 
 if __name__ == "__main__":

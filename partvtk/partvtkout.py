@@ -60,23 +60,14 @@ from dsph.atomic import write_text
 from dsph.errors import DsphError, cli_entry
 from dsph.files import (MOTIVE_MOVEMENT, MOTIVE_POSITION, MOTIVE_RHOP, PartOutPart, read_part_info,
                         read_part_out)
-from dsph.toolargs import CommonOptions, OptionReader, tool_main
+from dsph.toolargs import CommonOptions, tool_main
+from dsph.tooloptions import ToolOption, common_rows, input_rows, set_flag, set_path, table
 from dsph.tooldata import DataSource
 from partvtk import csvout
 
 PROG = "partvtkout"
 
-USAGE = """usage: partvtkout -dirdata <dir> [-first:n] [-last:n] [-filexml <file.xml>] [-onlynew]
-                  [-csvsep:0|1] [-createdirs:0|1]
-                  -savevtk <base> | -savecsv <base> | -saveresume <base>
-  -savevtk <base>     <base>_NNNN.vtk: particles excluded up to each PART (-onlynew: at each PART)
-  -savecsv <base>     <base>.csv: every excluded particle
-  -saveresume <base>  <base>.csv: excluded particles per PART and motive
-"""
 _PART_OUT = re.compile(r"PartOut_(\d{3,})\.obi4$")
-_UNSUPPORTED = ("onlypos", "limitpos", "limitrhop", "onlyzone")
-# Input options of DataSource that PartVTKOut does not take (it reads no Part files).
-_NOT_PARTVTKOUT = ("filedata", "files")
 
 
 @dataclass
@@ -99,28 +90,33 @@ def _csv_file(path: str) -> Path:
     return p if p.suffix.lower() == ".csv" else p.with_name(p.name + ".csv")
 
 
+def _filexml_ignored(cfg: Config, opt, reader) -> None:
+    print("WARNING: -filexml is ignored by partvtkout (no Mk is written)")
+
+
+_OUT = "Output"
+OPTIONS = table(PROG, "-dirdata <dir> -savevtk <base> | -savecsv <base> | -saveresume <base> [options]",
+    "The particles a DualSPHysics run excluded (PartOut_NNN.obi4) to VTK / CSV, with PartVTKOut's "
+    "command line.", [
+        input_rows("dirdata", "first", "last", "filexml",
+                   dirdata={"meaning": "the run's data folder (PartOut_NNN.obi4, PartInfo.ibi4)"},
+                   filexml={"meaning": "accepted and ignored (no Mk is written)", "then": _filexml_ignored}),
+        ToolOption("savevtk", " <base>", "<base>_NNNN.vtk: the particles excluded up to each PART",
+                   set_path("savevtk", _vtk_base), group=_OUT),
+        ToolOption("onlynew", "[:0|1]", "-savevtk writes only the particles excluded at each PART",
+                   set_flag("onlynew"), default="0", group=_OUT),
+        ToolOption("savecsv", " <base>", "<base>.csv: every excluded particle",
+                   set_path("savecsv", _csv_file), group=_OUT),
+        ToolOption("saveresume", " <base>", "<base>.csv: the particles excluded at each PART, per motive",
+                   set_path("saveresume", _csv_file), group=_OUT),
+        common_rows(),
+    ], refused={name: "this PartVTKOut option is not implemented by pydsph"
+                for name in ("onlypos", "limitpos", "limitrhop", "onlyzone")})
+
+
 def parse_args(argv: list[str]) -> Config:
     """The configuration of one run from PartVTKOut options."""
-    cfg = Config()
-    reader = OptionReader(argv)
-    for opt in reader:
-        if opt.name in _NOT_PARTVTKOUT:
-            raise opt.fail("see partvtkout -h")
-        if cfg.source.parse(opt, reader):
-            if opt.name == "filexml":
-                print("WARNING: -filexml is ignored by partvtkout (no Mk is written)")
-        elif cfg.common.parse(opt):
-            continue
-        elif opt.name == "savevtk":
-            cfg.savevtk = _vtk_base(reader.path(opt))
-        elif opt.name in ("savecsv", "saveresume"):
-            setattr(cfg, opt.name, _csv_file(reader.path(opt)))
-        elif opt.name == "onlynew":
-            cfg.onlynew = opt.flag()
-        elif opt.name in _UNSUPPORTED:
-            raise opt.fail("this PartVTKOut option is not implemented by pydsph")
-        else:
-            raise opt.fail("see partvtkout -h")
+    cfg = OPTIONS.parse(Config(), argv)
     if cfg.savevtk is None and cfg.savecsv is None and cfg.saveresume is None:
         raise DsphError("no output: give -savevtk <base>, -savecsv <base> or -saveresume <base>")
     return cfg
@@ -262,7 +258,7 @@ def run(cfg: Config) -> None:
 @cli_entry(PROG)
 def main(argv: list[str]) -> int:
     """Entry point of ``partvtkout`` (console script and ``python -m partvtk.partvtkout``)."""
-    return tool_main(argv, USAGE, lambda a: run(parse_args(a)))
+    return tool_main(argv, OPTIONS.help(), lambda a: run(parse_args(a)))
 
 
 if __name__ == "__main__":

@@ -283,5 +283,6 @@ def test_command_line(tmp_path):
     assert sorted(p.name for p in (d / "boundary").iterdir()) == [f"Floating_{c:04d}.vtk" for c in range(5)]
     r = subprocess.run(cmd[:3] + ["-loadvtk", "AutoActual", "-savevtkdata", "x", "-what"],
                        capture_output=True, text=True, cwd=REPO, timeout=120)
-    assert r.returncode == 1 and r.stderr == \
-        'boundaryvtk: Parameter "-what" unrecognised or invalid: see boundaryvtk -h\n'
+    assert r.returncode == 1 and r.stderr.count("\n") == 1 and r.stderr.startswith(
+        'boundaryvtk: Parameter "-what" unrecognised or invalid: not an option of boundaryvtk, which takes '
+        '-loadvtk, -motiondata,')

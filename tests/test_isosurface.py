@@ -346,6 +346,8 @@ def test_command_line(tmp_path):
     bad = subprocess.run([*cmd, "-dirin", str(DATA), "-saveiso", str(tmp_path / "S"), "-nope"],
                          capture_output=True, text=True)
     assert bad.returncode == 1
-    assert bad.stderr == 'isosurface: Parameter "-nope" unrecognised or invalid: see isosurface -h\n'
+    assert bad.stderr.startswith('isosurface: Parameter "-nope" unrecognised or invalid: not an option of '
+                                 'isosurface, which takes -dirin, -dirdata,')
+    assert bad.stderr.count("\n") == 1 and "-saveiso" in bad.stderr
     usage = subprocess.run([*cmd, "-h"], capture_output=True, text=True)
     assert usage.returncode == 0 and usage.stdout.startswith("usage: isosurface")

@@ -202,5 +202,6 @@ def test_command_line(tmp_path, kind):
     assert (tmp_path / "R.csv").read_bytes() == (REAL / "PartFluidOut_Resume.csv").read_bytes()
     r = subprocess.run(_command(kind) + ["-dirdata", str(DATA), "-bogus"], capture_output=True, text=True,
                        timeout=120)
-    assert r.returncode == 1 and r.stderr.strip() == \
-        'partvtkout: Parameter "-bogus" unrecognised or invalid: see partvtkout -h'
+    assert r.returncode == 1 and r.stderr.count("\n") == 1 and r.stderr.startswith(
+        'partvtkout: Parameter "-bogus" unrecognised or invalid: not an option of partvtkout, which takes '
+        '-dirdata, -dirin,')
