@@ -43,16 +43,12 @@ particle within the support (0 where there is none). Arrays are named as PartVTK
 
 Options
 -------
-input ``-dirin <dir>`` (or ``-dirdata``), ``-casein <case>`` (``<case>.bi4``, GenCase output, as
-PART 0; its Mk from ``-filexml`` or the ``<case>.xml`` beside it), ``-filexml <file|AUTO>``,
-``-first:n``, ``-last:n``, ``-files:list``, ``-move:x:y:z``, ``-threads:n``; filters
-``-onlytype:list`` (default fluid), ``-onlymk:list``,
-``-onlypos:xmin:ymin:zmin:xmax:ymax:zmax``; ``-vars:list``; ``-viscoart``, ``-viscolam``,
-``-gravity`` (accepted, unused: they only serve ace/vor); ``-distinter_2h:f``, ``-distinter:d``,
-``-kclimit:f``, ``-kcdummy:f``, ``-kcusedummy:0|1``; ``-iso_limits:xmin:ymin:zmin:xmax:ymax:zmax``,
-``-distnode_dp:f``, ``-distnode:d``; outputs ``-saveiso <base>``, ``-isovar:mass:<values>``,
-``-saveslice <base>``, ``-slicevec:px:py:pz:vx:vy:vz``, ``-slice3pt:<9 values>`` (several
-allowed), ``-slicedata:none|nearest|interpolate``; ``-createdirs:0|1``, ``-opt <file>``.
+The rows of :data:`OPTIONS` (``isosurface -h`` prints them): input (``-dirin``, ``-casein``,
+``-filexml``, ``-first``/``-last``/``-files``, ``-move``), filters (``-onlytype``, default fluid;
+``-onlymk``, ``-onlypos``), ``-vars``, the kernel (``-distinter_2h``, ``-distinter``, ``-kc*``;
+``-viscoart``/``-viscolam``/``-gravity`` accepted, unused), the grid (``-iso_limits``,
+``-distnode_dp``, ``-distnode``) and the outputs (``-saveiso``, ``-isovar``, ``-saveslice`` with
+its planes ``-slicevec``/``-slice3pt`` and ``-slicedata``).
 
 Assumptions (no real IsoSurface output is among the fixtures; nothing below was compared with one)
 ----------------------------------------------------------------------------------------------------
