@@ -37,7 +37,6 @@ from typing import Any, Callable, Iterable, Mapping, Sequence
 import numba
 import numpy as np
 
-from dsph.interaction import INTERACTION_OPTIONS
 from dsph.toolargs import Option, OptionReader, parse_int_list, parse_plus_minus
 from dsph.toolselect import TYPE_GROUPS, TYPE_NAMES
 
@@ -376,15 +375,14 @@ _INTERACTION = {
                          default="1"),
     "distinter": dict(form=":<d>", meaning="interaction distance d [m] (the kernel is scaled to it)"),
 }
-if tuple(_INTERACTION) != INTERACTION_OPTIONS:   # the rows must be those InteractionOptions.parse takes
-    raise RuntimeError(f"interaction rows {tuple(_INTERACTION)} differ from {INTERACTION_OPTIONS}")
 for _spec in _INTERACTION.values():
     _spec["fill"] = _interaction
 
 
 def interaction_rows(*names: str, get: Target = lambda cfg, opt: cfg.interaction,
                      group: str = "Particle interaction", **changes: dict) -> list[ToolOption]:
-    """Rows of the interaction options (:meth:`dsph.interaction.InteractionOptions.parse` takes them)."""
+    """Rows of the interaction options: those of :data:`dsph.interaction.INTERACTION_OPTIONS`, which
+    :meth:`dsph.interaction.InteractionOptions.parse` takes (tests/test_tools_cli.py checks the two agree)."""
     return _rows(_INTERACTION, names, get, changes, group)
 
 

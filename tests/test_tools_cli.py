@@ -3,11 +3,14 @@ unknown options, -createdirs, -csvsep, -opt files."""
 from __future__ import annotations
 
 import re
+from types import SimpleNamespace
 
 import pytest
 
 from conftest import FIXTURES
-from dsph.tooloptions import common_rows, input_rows, table
+from dsph.interaction import INTERACTION_OPTIONS, InteractionOptions
+from dsph.toolargs import OptionReader
+from dsph.tooloptions import common_rows, input_rows, interaction_rows, table
 from floatinginfo import options as floatinginfo_options
 from floatinginfo.cli import main as floatinginfo
 from measuretool import cli as measuretool_cli
@@ -119,3 +122,13 @@ def test_a_table_refuses_an_option_declared_twice():
         table("tool", "-x", "A tool.", rows)
     help_text = table("tool", "-x", "A tool.", input_rows("first", first={"default": "0"})).help()
     assert "  -first:<n>" in help_text and "(default 0)" in help_text
+
+
+def test_interaction_rows_are_the_options_interaction_options_parses():
+    rows = interaction_rows()
+    assert tuple(r.name for r in rows) == INTERACTION_OPTIONS
+    cfg = SimpleNamespace(interaction=InteractionOptions())
+    for r in rows:   # each row hands its option to InteractionOptions.parse
+        r.handler(cfg, next(iter(OptionReader([f"-{r.name}:1:1:1"]))), None)
+    opts = cfg.interaction
+    assert opts.visco is not None and opts.gravity is not None and opts.distinter == 1.0
