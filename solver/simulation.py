@@ -235,51 +235,13 @@ class Simulation:
                                   element="interaction") from None
 
     def step(self) -> float:
-        """Advance one time step; returns its dt."""
-        st = self.state
-        cfg = self.cfg
-        if self.symplectic:
-            dt = self.dtpre
-            npt = st.np
-            st.pos_pre[:npt] = st.pos[:npt]
-            st.vel_pre[:npt] = st.vel[:npt]
-            st.rho_pre[:npt] = st.rho[:npt]
-            dt_p = self.interact()
-            integ.symplectic_predictor(self.npb, npt, dt, self.dom, cfg.gravity, st.pos_pre, st.vel_pre,
-                                       st.rho_pre, st.ace, st.ar, st.ptype, st.pos, st.vel, st.rho,
-                                       st.outcode, self.dim3, self.floating)
-            self.wrap()
-            self.run_floatings(dt * 0.5, predictor=True)
-            self.divide()
-            npt = st.np
-            dt_c = self.interact()
-            self.run_shifting(dt)
-            integ.symplectic_corrector(self.npb, npt, dt, self.dom, cfg.gravity, st.pos_pre, st.vel_pre,
-                                       st.rho_pre, st.ace, st.ar, st.ptype, st.shift, st.pos, st.vel, st.rho,
-                                       st.outcode, self.dim3, self.floating, self.shifting != 0)
-            self.wrap()
-            self.run_floatings(dt, predictor=False)
-            self.dtpre = min(dt_p, dt_c)
-        else:
-            dt = self.interact()
-            npt = st.np
-            self.verlet_count += 1
-            if self.verlet_count < int(cfg.p("VerletSteps")):
-                vel_base, rho_base, dtmul = st.vel_m1, st.rho_m1, 2.0 * dt
-            else:
-                vel_base, rho_base, dtmul = st.vel, st.rho, dt
-                self.verlet_count = 0
-            self.run_shifting(dt)
-            integ.verlet_fluid(self.npb, npt, dt, dtmul, self.dom, cfg.gravity, st.pos, st.vel, st.rho,
-                               vel_base, rho_base, st.ace, st.ar, st.ptype, st.shift, st.outcode, st.vel_new,
-                               st.rho_new, self.dim3, self.floating, self.shifting != 0)
-            self.wrap()
-            integ.update_bound_density(self.npb, dtmul, rho_base, st.ar, np.float32(cfg.rho0), st.vel_new,
-                                       st.rho_new)
-            # Rotate: state n becomes n-1, the new state becomes current.
-            st.vel_m1, st.vel, st.vel_new = st.vel, st.vel_new, st.vel_m1
-            st.rho_m1, st.rho, st.rho_new = st.rho, st.rho_new, st.rho_m1
-            self.run_floatings(dt, predictor=False)
+        """Advance one time step with the run's scheme (§3.1); returns its dt.
+
+        The scheme's own part (:meth:`_step_symplectic` or :meth:`_step_verlet`), then what every
+        step ends with: the forced motion over [t, t+dt], the cell division (exclusions), time and
+        step counters.
+        """
+        dt = self._step_symplectic() if self.symplectic else self._step_verlet()
         if self.motion is not None:
             self.move_bodies(self.time, dt)
         self.divide()
@@ -287,6 +249,86 @@ class Simulation:
         self.nstep += 1
         self.dt_stats.append(dt)
         return dt
+
+    def _step_symplectic(self) -> float:
+        """Symplectic predictor-corrector (§3.3); returns dt, the previous step's SymplecticDtPre.
+
+        interact at n -> predictor (dt/2) -> floatings (dt/2) -> divide -> interact at n+1/2 ->
+        shifting -> corrector (dt) -> floatings (dt); the next dt is the smaller of the two
+        interactions' dt.
+        """
+        dt = self.dtpre
+        self._keep_pre()
+        dt_p = self.interact()
+        self._symplectic_predictor(dt)
+        self.run_floatings(dt * 0.5, predictor=True)
+        self.divide()
+        dt_c = self.interact()
+        self.run_shifting(dt)
+        self._symplectic_corrector(dt)
+        self.run_floatings(dt, predictor=False)
+        self.dtpre = min(dt_p, dt_c)
+        return dt
+
+    def _step_verlet(self) -> float:
+        """Verlet (§3.2); returns dt, the variable dt of this step's interaction.
+
+        interact at n -> shifting -> update (leap-frog from n-1, every VerletSteps-th step an Euler
+        step from n) -> floatings (dt).
+        """
+        dt = self.interact()
+        vel_base, rho_base, dtmul = self._verlet_base(dt)
+        self.run_shifting(dt)
+        self._verlet_update(dt, dtmul, vel_base, rho_base)
+        self.run_floatings(dt, predictor=False)
+        return dt
+
+    def _keep_pre(self) -> None:
+        """Keep the state at n (pos, vel, rho) for both Symplectic stages."""
+        st = self.state
+        npt = st.np
+        st.pos_pre[:npt] = st.pos[:npt]
+        st.vel_pre[:npt] = st.vel[:npt]
+        st.rho_pre[:npt] = st.rho[:npt]
+
+    def _symplectic_predictor(self, dt: float) -> None:
+        """State n+1/2 from n and the first interaction (ComputeSymplecticPre), periodic wrap."""
+        st = self.state
+        integ.symplectic_predictor(self.npb, st.np, dt, self.dom, self.cfg.gravity, st.pos_pre, st.vel_pre,
+                                   st.rho_pre, st.ace, st.ar, st.ptype, st.pos, st.vel, st.rho, st.outcode,
+                                   self.dim3, self.floating)
+        self.wrap()
+
+    def _symplectic_corrector(self, dt: float) -> None:
+        """State n+1 from n and the second interaction (ComputeSymplecticCorr), periodic wrap."""
+        st = self.state
+        integ.symplectic_corrector(self.npb, st.np, dt, self.dom, self.cfg.gravity, st.pos_pre, st.vel_pre,
+                                   st.rho_pre, st.ace, st.ar, st.ptype, st.shift, st.pos, st.vel, st.rho,
+                                   st.outcode, self.dim3, self.floating, self.shifting != 0)
+        self.wrap()
+
+    def _verlet_base(self, dt: float) -> tuple[np.ndarray, np.ndarray, float]:
+        """Count the Verlet step: (vel, rho) base and dt multiplier, (n-1, 2 dt) for leap-frog or
+        (n, dt) for the Euler step every VerletSteps-th step (the counter then restarts)."""
+        st = self.state
+        self.verlet_count += 1
+        if self.verlet_count < int(self.cfg.p("VerletSteps")):
+            return st.vel_m1, st.rho_m1, 2.0 * dt
+        self.verlet_count = 0
+        return st.vel, st.rho, dt
+
+    def _verlet_update(self, dt: float, dtmul: float, vel_base: np.ndarray, rho_base: np.ndarray) -> None:
+        """Fluid and boundary update to n+1 (ComputeVerlet), periodic wrap, then n becomes n-1."""
+        st, cfg = self.state, self.cfg
+        integ.verlet_fluid(self.npb, st.np, dt, dtmul, self.dom, cfg.gravity, st.pos, st.vel, st.rho,
+                           vel_base, rho_base, st.ace, st.ar, st.ptype, st.shift, st.outcode, st.vel_new,
+                           st.rho_new, self.dim3, self.floating, self.shifting != 0)
+        self.wrap()
+        integ.update_bound_density(self.npb, dtmul, rho_base, st.ar, np.float32(cfg.rho0), st.vel_new,
+                                   st.rho_new)
+        # Rotate: state n becomes n-1, the new state becomes current.
+        st.vel_m1, st.vel, st.vel_new = st.vel, st.vel_new, st.vel_m1
+        st.rho_m1, st.rho, st.rho_new = st.rho, st.rho_new, st.rho_m1
 
     def wrap(self) -> None:
         """Bring fluid positions that left through a periodic side back in (§6, UpdatePos)."""
