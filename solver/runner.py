@@ -1,11 +1,18 @@
-"""One solver run from the command line: load, run, record (the ``dualsphysics`` program).
+"""One solver run from the command line (the ``dualsphysics`` program), read as its phases.
 
-Phases: load Case.xml + Case.bi4 and resolve parameters (XML < command line) -> configure
-(derived constants, domain, kernels compiled or loaded from the numba cache, timed apart) ->
-initial cell division and Part_0000 -> steps until TimeMax (or -nsteps), a PART at the first step
-end past each TimeOut multiple (and, with TimeOutExtra >= 0 and moving or floating bodies, an
-extra record at the first step end past each TimeOutExtra multiple) -> summary, Run.csv,
-RunPARTs.csv.
+:func:`run` is load -> configure -> compile -> loop -> summary:
+
+- :func:`load`: Case.xml with its parameters resolved (XML < command line) and the starting
+  particles (Case.bi4, or the PART of -partbegin);
+- :func:`configure`: derived constants, domain, forced motion, floating bodies, the
+  :class:`~solver.simulation.Simulation`, listed in Run.out;
+- ``Simulation.compile``: kernels compiled or loaded from the numba cache, timed apart, and the
+  first cell division; then the gauges (:func:`start_gauges`);
+- :func:`loop`: Part_0000, then steps until TimeMax (or -nsteps), the gauges after each, a PART at
+  the first step end past each TimeOut multiple (and, with TimeOutExtra >= 0 and moving or floating
+  bodies, an extra record at the first step end past each TimeOutExtra multiple), all written by
+  the :class:`Recorder` (with a :class:`PartClock` of the counts from PART to PART);
+- :func:`summary`: the end of Run.out, RunPARTs.csv, Run.csv.
 """
 from __future__ import annotations
 
@@ -14,15 +21,17 @@ import math
 import random
 import string
 import time as _time
+from contextlib import contextmanager
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numba
 import numpy as np
 
 from dsph import parameters as prm
-from dsph.casexml import read_casexml
+from dsph.casexml import CaseXml, read_casexml
 from dsph.errors import DsphError
-from dsph.files import read_case_bi4, read_part
+from dsph.files import CaseHeader, PartData, read_case_bi4, read_part
 from dsph.kernels import KernelConstants
 from solver import runlog
 from solver.config import RunConfig
@@ -69,6 +78,7 @@ def next_extra_time(t: float, toutx: float) -> float:
 
 
 def _summary_lines(case) -> list[str]:
+    """Run.out's particle summary: count, ids and MKs of each kind, then the totals."""
     out = ["Particle summary:"]
     for kind, label in (("fixed", "Fixed...."), ("moving", "Moving..."), ("floating", "Floating."),
                         ("fluid", "Fluid....")):
@@ -107,42 +117,396 @@ def _floating_lines(floatings, dim3: bool, dp: float) -> list[str]:
 
 
 def _fmt3(v) -> str:
+    """A vector as Run.out writes it: ``(x,y,z)``, each ``%g``."""
     return "(" + ",".join(f"{float(x):g}" for x in v) + ")"
 
 
-def run(opts: RunOptions) -> int:
-    """Execute one run; returns the exit code (DsphError for bad input or an aborted run)."""
-    if opts.case is None:
-        raise DsphError("no case given: dualsphysics <case> [<dirout>] [options]", element="command line")
-    case_path = Path(opts.case)
-    xml_file = Path(str(case_path) + ".xml")
-    bi4_file = Path(str(case_path) + ".bi4")
-    dirout = Path(opts.dirout) if opts.dirout is not None else case_path.parent
-    dirout.mkdir(parents=True, exist_ok=True)
-    dirdata = dirout if opts.dirdataout in (".", "") else dirout / opts.dirdataout
-    t_start = _time.perf_counter()
-    run_code = "".join(random.choice(string.ascii_lowercase + string.digits) for _ in range(8))
-    date0 = runlog.date_str()
-    log = runlog.RunLog(dirout / "Run.out")
-    log(APP_NAME, "=" * len(APP_NAME), f"[Initialising pydsph solver  {date0}]",
-        f'XmlFile="{xml_file}"', f'OutputDir="{dirout}"', f'OutputDataDir="{dirdata}"')
+# -- the run's parts -------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RunPaths:
+    """Where one run reads and writes: the case (path and name without extension), the output
+    folder and its data folder; ``ddata`` is the data folder as Run.out lists it ("" or "data/")."""
 
-    case = read_casexml(xml_file)
+    case: Path
+    dirout: Path
+    dirdata: Path
+    ddata: str
+
+    @classmethod
+    def from_options(cls, opts: RunOptions) -> RunPaths:
+        """The paths of the command line; creates the output folder."""
+        if opts.case is None:
+            raise DsphError("no case given: dualsphysics <case> [<dirout>] [options]", element="command line")
+        case = Path(opts.case)
+        dirout = Path(opts.dirout) if opts.dirout is not None else case.parent
+        dirout.mkdir(parents=True, exist_ok=True)
+        dirdata = dirout if opts.dirdataout in (".", "") else dirout / opts.dirdataout
+        return cls(case, dirout, dirdata, "" if dirdata == dirout else f"{opts.dirdataout.strip('/')}/")
+
+    @property
+    def xml(self) -> Path:
+        """<case>.xml."""
+        return Path(str(self.case) + ".xml")
+
+    @property
+    def bi4(self) -> Path:
+        """<case>.bi4."""
+        return Path(str(self.case) + ".bi4")
+
+
+@dataclass(frozen=True)
+class RunStamp:
+    """What names a run and when it began: the random run code, the start date, the wall clock [s]."""
+
+    code: str
+    date: str
+    t0: float
+
+    @classmethod
+    def now(cls) -> RunStamp:
+        """A new run code and the start time, now."""
+        t0 = _time.perf_counter()
+        code = "".join(random.choice(string.ascii_lowercase + string.digits) for _ in range(8))
+        return cls(code, runlog.date_str(), t0)
+
+
+@dataclass
+class LoadedCase:
+    """A case as read: the Case.xml model, its parameters (XML < command line), TimeOutExtra [s], the
+    starting particles (Case.bi4, or the -partbegin PART) and the head of Case.bi4."""
+
+    case: CaseXml
+    params: dict
+    toutx: float
+    particles: PartData
+    head: CaseHeader
+
+
+@dataclass(frozen=True)
+class RunTimes:
+    """Wall clock [s] of the whole run, of the compilation and of the step loop; CPU time [s] of
+    the loop (all threads)."""
+
+    total: float
+    compile: float
+    simulation: float
+    cpu: float
+
+
+@dataclass
+class PartClock:
+    """Bookkeeping from PART to PART: at the last PART its wall clock, step, DtMin adjustments and
+    exclusions by motive; the dts of the steps since; over the run, the step and clocks (wall,
+    CPU) at which the loop began and the most cells used."""
+
+    first_step: int
+    last_step: int
+    dtmodif: int
+    nout: dict
+    sim_start: float = field(default_factory=_time.perf_counter)
+    cpu_start: float = field(default_factory=_time.process_time)
+    last_wall: float = field(default_factory=_time.perf_counter)
+    dts: list = field(default_factory=list)
+    maxcells: int = 0
+
+    @classmethod
+    def start(cls, sim: Simulation) -> PartClock:
+        """The clock at the start of the loop, now."""
+        return cls(sim.nstep, sim.nstep, sim.dtstep.dtmodif, dict(sim.nout))
+
+    def step_done(self, dt: float) -> None:
+        """Count one step's dt for the next PART's Dt range."""
+        self.dts.append(dt)
+
+    def dt_range(self) -> tuple[float, float]:
+        """Smallest and largest dt since the last PART (0, 0 without steps)."""
+        return (min(self.dts), max(self.dts)) if self.dts else (0.0, 0.0)
+
+    def part_done(self, sim: Simulation, now: float) -> None:
+        """Start counting for the next PART at this one."""
+        self.last_wall, self.last_step, self.dts = now, sim.nstep, []
+        self.dtmodif, self.nout = sim.dtstep.dtmodif, dict(sim.nout)
+
+    def times(self, t0: float, compile_s: float) -> RunTimes:
+        """The run's times, now (``t0``: the wall clock at the start of the run)."""
+        t_end = _time.perf_counter()
+        return RunTimes(t_end - t0, compile_s, t_end - self.sim_start, _time.process_time() - self.cpu_start)
+
+
+@dataclass
+class OutputTimes:
+    """When the next PART is due (first step end past each TimeOut multiple) and the next extra
+    record (past each TimeOutExtra multiple; never without extra output)."""
+
+    tout: float
+    toutx: float
+    tpart: float = math.inf
+    textra: float = math.inf
+
+    @classmethod
+    def after(cls, t: float, tout: float, toutx: float, extra: bool) -> OutputTimes:
+        """The output times after the records at time ``t``."""
+        times = cls(tout, toutx)
+        times.part_saved(t)
+        if extra:
+            times.extra_saved(t)
+        return times
+
+    def part_saved(self, t: float) -> None:
+        """A PART at ``t``: the next one is due at the first TimeOut multiple after it."""
+        self.tpart = self.tout * (math.floor(t / self.tout + 1e-9) + 1)
+
+    def extra_saved(self, t: float) -> None:
+        """An extra record at ``t``: the next one is due at the next TimeOutExtra time."""
+        self.textra = next_extra_time(t, self.toutx)
+
+    @property
+    def next(self) -> float:
+        """The next output of either kind."""
+        return min(self.tpart, self.textra)
+
+
+class Recorder:
+    """What a run writes while it runs: each PART (Part_NNNN.bi4, PartInfo, PartOut, the body files
+    PartMotionRef / PartFloatInfo, VTK / CSV), the extra records (-toutx), the gauges' CSV files,
+    the RunPARTs rows and the PART table of Run.out.
+
+    Parameters
+    ----------
+    opts : run options (output formats); paths : run folders; stamp : run code and date;
+    loaded : the case as read; sim : the simulation it records; gauges : its gauges;
+    log : Run.out.
+    """
+
+    def __init__(self, opts: RunOptions, paths: RunPaths, stamp: RunStamp, loaded: LoadedCase,
+                 sim: Simulation, gauges: GaugeSystem, log: runlog.RunLog):
+        """Open the writers of the output formats asked for; the PART clock starts now."""
+        case, head = loaded.case, loaded.head
+        self.opts, self.paths, self.stamp, self.case = opts, paths, stamp, case
+        self.sim, self.gauges, self.log = sim, gauges, log
+        self.tmax = float(loaded.params["TimeMax"])
+        self.toutx = loaded.toutx
+        # -sv: binx (Part bi4 + the body files) and info (PartInfo) through DataWriter; vtk/csv apart.
+        self.writer = DataWriter(paths.dirdata, case, sim.cfg, paths.case.name, stamp.code, stamp.date,
+                                 head.case_pos_min, head.case_pos_max, binx=opts.sv_binx, info=opts.sv_info) \
+            if opts.sv_binx or opts.sv_info else None
+        self.binx = self.writer is not None and self.writer.binx
+        self.partfiles = PartFilesWriter(paths.dirout, paths.dirdata, case, vtk=opts.sv_vtk,
+                                         csv=opts.sv_csv) if opts.sv_vtk or opts.sv_csv else None
+        # binx with moving or floating bodies: PartMotionRef (+ PartFloatInfo), and the extra records
+        self.bodies = self.binx and (sim.motion is not None or sim.floatings is not None)
+        self.extra = self.bodies and self.toutx >= 0
+        self.rows: list[dict] = []
+        self.clock = PartClock.start(sim)
+
+    def start(self, cpart: int) -> None:
+        """The bodies' reference points, the first extra record and the first PART (``cpart``)."""
+        if self.bodies:
+            self.writer.start_motion_ref(*self.sim.motion_ref_setup())
+        if self.extra:
+            self.writer.start_extra(self.toutx, self.sim.floatings)
+            self.save_extra(cpart)
+        self.save_part(cpart)
+
+    def step_done(self) -> None:
+        """Count the step just made (its dt: the next one, SymplecticDtPre, with Symplectic)."""
+        sim = self.sim
+        self.clock.step_done(sim.dtpre if sim.symplectic else sim.dt_stats[-1])
+
+    def save_part(self, cp: int) -> None:
+        """PART ``cp`` of the state now: its data files, RunPARTs row, Run.out lines, body files and
+        the gauges' CSV files; Run.out is rewritten."""
+        sim = self.sim
+        now = _time.perf_counter()
+        lo, hi, nct = sim.domain_box()
+        self.clock.maxcells = max(self.clock.maxcells, nct)
+        out = sim.excluded.take()
+        stats = self._part_stats(nct)
+        self._write_part(cp, (lo, hi), stats, out)
+        first = not self.rows
+        self.rows.append(self._part_row(cp, now, nct, len(out[0]), stats))
+        if first:
+            self._log_first_part(cp)
+        else:
+            self._log_part(cp, now, len(out[0]), stats)
+        self._write_bodies(cp)
+        self.clock.part_done(sim, now)
+        self.gauges.save(self.paths.dirout)
+        self.log.flush()
+
+    def save_extra(self, cp: int) -> None:
+        """One extra-output record (-toutx) of the state now, labelled with PART number ``cp``."""
+        sim, fl = self.sim, self.sim.floatings
+        self.writer.extra_record(cp, sim.time, sim.nstep, fl.float_info_part(cp) if fl is not None else None,
+                                 sim.motion_ref_positions() if self.writer.motion_ref is not None else None)
+
+    def close(self) -> None:
+        """Write the extra records kept since the last PART (the end of the run, or an abort)."""
+        if self.binx:
+            self.writer.flush_extra()
+
+    def _part_stats(self, nct: int) -> dict:
+        """The PART's statistics as Part_NNNN.bi4 and PartInfo store them (key order kept)."""
+        sim, st, clock = self.sim, self.sim.state, self.clock
+        npbin = int(sim.grid.beginb[sim.grid.ncells])
+        stats = {"NpTotal": self.case.np}
+        if sim.symplectic:
+            stats["SymplecticDtPre"] = sim.dtpre
+        nsteps = sim.nstep - clock.last_step
+        tprev = self.rows[-1]["time"] if self.rows else 0.0
+        dtmin, dtmax = clock.dt_range()
+        stats.update(dtmean=(sim.time - tprev) / nsteps if nsteps else 0.0, dtmin=dtmin, dtmax=dtmax,
+                     timesim=0.0, nct=nct, nctsize=sim.grid.ncells, npsim=st.np, npsize=len(st.idp),
+                     npnormal=st.np, npsave=st.np, npnew=0, noutpos=sim.nout[1], noutrho=sim.nout[2],
+                     noutmov=sim.nout[3], npbin=npbin, npbout=sim.npb - npbin, npf=st.np - sim.npb,
+                     npbper=0, npfper=0, cpualloc=0)
+        return stats
+
+    def _write_part(self, cp: int, domain: tuple, stats: dict, out: tuple) -> None:
+        """Part_NNNN.bi4 + PartInfo + PartOut (binx, info) and the VTK / CSV files of the PART."""
+        sim, st = self.sim, self.sim.state
+        n = st.np
+        if self.writer is not None:
+            self.writer.part(cp, sim.time, sim.nstep, len(out[0]), domain, stats, st.idp[:n].copy(),
+                             st.pos[:n].copy(), st.vel[:n].copy(), st.rho[:n].copy())
+            self.writer.part_out(cp, sim.time, *out)
+        if self.partfiles is not None:
+            self.partfiles.part(cp, st.idp[:n], st.pos[:n], st.vel[:n], st.rho[:n])
+
+    def _part_row(self, cp: int, now: float, nct: int, nout_part: int, stats: dict) -> dict:
+        """The PART's row of RunPARTs.csv (counts since the last PART)."""
+        sim, st, clock = self.sim, self.sim.state, self.clock
+        dnout = {m: sim.nout[m] - clock.nout[m] for m in (1, 2, 3)}
+        mem = sum(a.nbytes for a in vars(st).values() if isinstance(a, np.ndarray)) / 2 ** 20
+        return dict(part=cp, time=sim.time, steps=sim.nstep - clock.last_step,
+                    dtsmin=sim.dtstep.dtmodif - clock.dtmodif, partrun=now - clock.last_wall, npsave=st.np,
+                    npsim=st.np, npout=nout_part, nct=nct, simrun=now - clock.sim_start, npb=sim.npb,
+                    npf=st.np - sim.npb, noutpos=dnout[1], noutrho=dnout[2], noutmov=dnout[3],
+                    dtmin=stats["dtmin"], dtmax=stats["dtmax"], mem=mem, npalloc=len(st.idp),
+                    nctalloc=sim.grid.ncells)
+
+    def _log_first_part(self, cp: int) -> None:
+        """Run.out after the first PART: how many particles it stored, the PART table's head."""
+        n = self.sim.state.np
+        self.log(f"Part_{cp:04d}  {n:>11,} ({100.0 * n / self.case.np:.1f}%) particles successfully stored",
+                 "", f"[Initialising simulation ({self.stamp.code})  {runlog.date_str()}]",
+                 *runlog.TABLE_HEAD)
+
+    def _log_part(self, cp: int, now: float, nout_part: int, stats: dict) -> None:
+        """The PART's row of the Run.out table (with the estimated finish), exclusions and Dt range."""
+        sim, row, rows = self.sim, self.rows[-1], self.rows
+        simdt = sim.time - rows[-2]["time"]
+        rate = row["partrun"] / simdt if simdt > 0 else 0.0
+        total_rate = (now - self.clock.sim_start) / max(sim.time - rows[0]["time"], 1e-300)
+        finish = _dt.datetime.now() + _dt.timedelta(seconds=max(self.tmax - sim.time, 0.0) * total_rate)
+        self.log.part_row(cp, sim.time, sim.nstep, row["steps"], sim.state.np, row["nct"], rate, finish)
+        if nout_part:
+            self.log(f"  Particles out: {nout_part:,}  (total out: {sum(sim.nout.values()):,})  -  "
+                     f"Current np: {sim.state.np:,}")
+        self.log(f"  Dt: mean {stats['dtmean']:.6g}  min {stats['dtmin']:.6g}  max {stats['dtmax']:.6g}  "
+                 f"(DtMin adjustments {row['dtsmin']})")
+
+    def _write_bodies(self, cp: int) -> None:
+        """The PART's records of PartMotionRef and PartFloatInfo, and the extra records kept (binx)."""
+        if not self.binx:
+            return
+        sim = self.sim
+        if self.writer.motion_ref is not None:
+            self.writer.motion_ref_part(cp, sim.time, sim.nstep, sim.motion_ref_positions())
+        if sim.floatings is not None:
+            self.writer.float_info(sim.floatings, cp)
+        self.writer.flush_extra()
+
+    def output_lines(self) -> list[str]:
+        """Run.out's list of the files the run wrote, one line each on what it holds (the gauges'
+        CSV files are written once more here)."""
+        o, d, binx = self.opts, self.paths.ddata, self.binx
+        floating = self.sim.floatings is not None
+        every = f"(every {self.toutx:g} s)"
+        listed = [
+            (True, "Run.out", "Log file of the simulation."),
+            (True, "Run.csv", "One line CSV file with execution parameters and run data."),
+            (True, "RunPARTs.csv", "Saves extra information of simulated PARTs."),
+            (o.sv_info, d + "PartInfo.ibi4", "Binary file with execution information for each instant."),
+            (binx, d + "PartOut_000.obi4", "Binary file with particles excluded during simulation."),
+            (binx, d + "Part_????.bi4", "Binary file with particle data in different instants."),
+            (binx, d + "Part_Head.ibi4", "Binary file with basic information of simulation data."),
+            (o.sv_vtk, "vtks/PartVtk_????.vtk",
+             "VTK file with particle data (Idp, Vel, Rho, Type) of each PART."),
+            (o.sv_csv, d + "PartCsv_????.csv",
+             "CSV file with particle data (Pos, Idp, Vel, Rho, Type) of each PART."),
+            (binx and self.writer.motion_ref is not None, "data/PartMotionRef.ibi4",
+             "Binary file with reference points of moving and floating bodies."),
+            (binx and floating, "data/PartFloatInfo.ibi4",
+             "Binary file with floating body data for each PART."),
+            (self.extra, "data/PartMotionRef2.ibi4",
+             f"Extra binary file with reference points of moving and floating bodies {every}."),
+            (self.extra and floating, "data/PartFloatInfo2.ibi4",
+             f"Extra binary file with floating data {every}.")]
+        return ([f"- {name:.<27}: {text}" for on, name, text in listed if on]
+                + [f"- {name + ':':<27} gauge measurements (time and values, one row per output)."
+                   for name in self.gauges.save(self.paths.dirout)])
+
+
+# -- the run, phase by phase -----------------------------------------------------------------------
+def run(opts: RunOptions) -> int:
+    """Execute one run: load -> configure -> compile -> loop (step, gauges, record) -> summary.
+
+    Returns the exit code 0; bad input raises DsphError, and an aborted run its SimulationAbort
+    after the summary (the last good PART written is kept).
+    """
+    paths = RunPaths.from_options(opts)
+    stamp = RunStamp.now()
+    log = start_log(paths, stamp)
+    loaded = load(opts, paths, log)
+    sim = configure(opts, paths, loaded, log)
+    compile_s = sim.compile()
+    log(f"Compile (numba JIT or cache load) and first division: {compile_s:.3f} s")
+    gauges = start_gauges(loaded.case, sim, paths.xml, log)
+    rec = Recorder(opts, paths, stamp, loaded, sim, gauges, log)
+    aborted = loop(sim, rec, gauges, float(loaded.params["TimeOut"]), opts)
+    summary(opts, paths, stamp, rec, rec.clock.times(stamp.t0, compile_s), aborted)
+    if aborted is not None:
+        raise aborted
+    return 0
+
+
+def start_log(paths: RunPaths, stamp: RunStamp) -> runlog.RunLog:
+    """Open Run.out with its banner: the program, the start date, the input and output paths."""
+    log = runlog.RunLog(paths.dirout / "Run.out")
+    log(APP_NAME, "=" * len(APP_NAME), f"[Initialising pydsph solver  {stamp.date}]",
+        f'XmlFile="{paths.xml}"', f'OutputDir="{paths.dirout}"', f'OutputDataDir="{paths.dirdata}"')
+    return log
+
+
+def load(opts: RunOptions, paths: RunPaths, log: runlog.RunLog) -> LoadedCase:
+    """Read Case.xml (parameters: XML < command line) and the starting particles (Case.bi4, or the
+    -partbegin PART); refuse unsupported features and a Case.bi4 that does not match the XML."""
+    xml = str(paths.xml)
+    case = read_casexml(paths.xml)
     if case.app:
         log(f"XML-App: {case.app}")
     params = case.resolved_parameters(opts.overrides)
-    _check_supported(params, case, str(xml_file))
-    toutx = _time_out_extra(params, opts, str(xml_file))
+    _check_supported(params, case, xml)
+    toutx = _time_out_extra(params, opts, xml)
     if opts.partbegin is not None:
         particles = read_part(opts.partbegin_dir / f"Part_{opts.partbegin:04d}.bi4")
-        head = read_case_bi4(bi4_file).head
+        head = read_case_bi4(paths.bi4).head
     else:
-        particles = read_case_bi4(bi4_file)
+        particles = read_case_bi4(paths.bi4)
         head = particles.head
     if (head.case_np, head.case_nfixed, head.case_nmoving, head.case_nfloat, head.case_nfluid) != (
             case.np, case.nfixed, case.nmoving, case.nfloat, case.nfluid):
-        raise DsphError("Particle number does not match the case XML", file=str(bi4_file), element="CaseNp")
-    cfg = RunConfig.build(case, params, head.case_pos_min, head.case_pos_max)
+        raise DsphError("Particle number does not match the case XML", file=str(paths.bi4), element="CaseNp")
+    return LoadedCase(case, params, toutx, particles, head)
+
+
+def configure(opts: RunOptions, paths: RunPaths, loaded: LoadedCase, log: runlog.RunLog) -> Simulation:
+    """The derived constants and domain (RunConfig, -cfl), the forced motion, the floating bodies
+    (-ftpause included) and the Simulation, at the PART's time, step and dt with -partbegin; Run.out
+    lists the configuration."""
+    case, params = loaded.case, loaded.params
+    cfg = RunConfig.build(case, params, loaded.head.case_pos_min, loaded.head.case_pos_max)
     if opts.cfl is not None:
         cfg.cfl = opts.cfl
     motion = None
@@ -152,41 +516,58 @@ def run(opts: RunOptions) -> int:
     floatings = None
     if case.nfloat:
         from solver.floating import FloatingSystem
-        floatings = FloatingSystem.from_case(case, params)   # -ftpause included
-    sim = Simulation(case, particles, cfg, motion, floatings)
+        floatings = FloatingSystem.from_case(case, params)
+    sim = Simulation(case, loaded.particles, cfg, motion, floatings)
     if opts.partbegin is not None:
-        sim.time = float(particles.time)
-        sim.nstep = int(particles.step)
-        sim.dtpre = float(particles.values.stats.get("SymplecticDtPre", cfg.dtini))
+        part = loaded.particles
+        sim.time = float(part.time)
+        sim.nstep = int(part.step)
+        sim.dtpre = float(part.values.stats.get("SymplecticDtPre", cfg.dtini))
+    log(*_configuration_lines(opts, paths, loaded, sim))
+    return sim
 
-    log(f"MapRealPos(border)={_fmt3(cfg.border_min)}-{_fmt3(cfg.border_max)}",
-        f"MapRealPos(final)={_fmt3(cfg.mapmin)}-{_fmt3(cfg.mapmax)}",
-        f"**{'3D' if cfg.dim3 else '2D'}-Simulation parameters:", f'CaseName="{case_path.name}"',
-        f'RunName="{opts.runname or case_path.name}"')
+
+def _configuration_lines(opts: RunOptions, paths: RunPaths, loaded: LoadedCase, sim: Simulation) -> list[str]:
+    """Run.out's configuration: domain, names, parameters, case counts, derived constants, cells,
+    threads, the particle summary and the floating bodies."""
+    case, cfg = loaded.case, sim.cfg
     klines = KernelConstants.compute(cfg.h, 3 if cfg.dim3 else 2).runout_lines(sim.kernel)
+    return [f"MapRealPos(border)={_fmt3(cfg.border_min)}-{_fmt3(cfg.border_max)}",
+            f"MapRealPos(final)={_fmt3(cfg.mapmin)}-{_fmt3(cfg.mapmax)}",
+            f"**{'3D' if cfg.dim3 else '2D'}-Simulation parameters:", f'CaseName="{paths.case.name}"',
+            f'RunName="{opts.runname or paths.case.name}"',
+            *_parameter_lines(opts, case, loaded.params, klines),
+            f"CaseNp={case.np:,}", f"CaseNbound={case.nb:,}", f"CaseNfixed={case.nfixed:,}",
+            f"CaseNmoving={case.nmoving:,}", f"CaseNfloat={case.nfloat:,}", f"CaseNfluid={case.nfluid:,}",
+            f'PeriodicActive="{cfg.periodic.label if cfg.periodic is not None else "None"}"',
+            *cfg.derived_lines(), 'CellMode="Full"',
+            f"MapCells=({sim.grid.ncx},{sim.grid.ncy},{sim.grid.ncz})  ({sim.grid.ncells:,} cells)",
+            f'RunMode="pydsph numba - OpenMP-like prange (Threads:{numba.get_num_threads()})"', "",
+            *_summary_lines(case), "", *_floating_lines(sim.floatings, cfg.dim3, cfg.dp)]
+
+
+def _parameter_lines(opts: RunOptions, case: CaseXml, params: dict, kernel_lines: list[str]) -> list[str]:
+    """The execution parameters as Run.out lists them, the kernel's constants after ``Kernel=`` and
+    what the extra output writes after ``TimePartExtra=``."""
+    out = []
     for line in prm.format_runout(params, len(case.blocks_of("floating"))):
-        log(line)
+        out.append(line)
         if line.startswith("Kernel="):
-            log(*klines)
+            out += kernel_lines
         if line.startswith("TimePartExtra="):
             if not (case.nfloat or case.nmoving):
-                log("  (no moving or floating bodies: the extra output writes nothing)")
+                out.append("  (no moving or floating bodies: the extra output writes nothing)")
             elif not opts.sv_binx:
-                log("  (binx output off: the extra output writes nothing)")
+                out.append("  (binx output off: the extra output writes nothing)")
             else:
-                log("  (extra output: data/" + ", data/".join(
+                out.append("  (extra output: data/" + ", data/".join(
                     (["PartFloatInfo2.ibi4"] if case.nfloat else []) + ["PartMotionRef2.ibi4"]) + ")")
-    log(f"CaseNp={case.np:,}", f"CaseNbound={case.nb:,}", f"CaseNfixed={case.nfixed:,}",
-        f"CaseNmoving={case.nmoving:,}", f"CaseNfloat={case.nfloat:,}", f"CaseNfluid={case.nfluid:,}",
-        f'PeriodicActive="{cfg.periodic.label if cfg.periodic is not None else "None"}"',
-        *cfg.derived_lines(), 'CellMode="Full"',
-        f"MapCells=({sim.grid.ncx},{sim.grid.ncy},{sim.grid.ncz})  ({sim.grid.ncells:,} cells)",
-        f'RunMode="pydsph numba - OpenMP-like prange (Threads:{numba.get_num_threads()})"', "",
-        *_summary_lines(case), "", *_floating_lines(floatings, cfg.dim3, cfg.dp))
+    return out
 
-    compile_s = sim.compile()
-    log(f"Compile (numba JIT or cache load) and first division: {compile_s:.3f} s")
-    gauges = GaugeSystem(case.special, case, cfg, str(xml_file))
+
+def start_gauges(case: CaseXml, sim: Simulation, xml_file: Path, log: runlog.RunLog) -> GaugeSystem:
+    """The gauges of Case.xml, listed in Run.out with their timing and warnings, measured at the start."""
+    gauges = GaugeSystem(case.special, case, sim.cfg, str(xml_file))
     for g in gauges.gauges:
         tm = g.timing
         log(f"Gauge '{g.name}': {g.kind}  compute {tm.cstart:g}-{tm.cend:g} dt:{tm.computedt:g}  "
@@ -194,198 +575,112 @@ def run(opts: RunOptions) -> int:
     for w in gauges.warnings:
         log(f"*** WARNING: {w}")
     gauges.measure(sim, first=True)
-    tmax = float(params["TimeMax"])
-    tout = float(params["TimeOut"])
-    # -sv: binx (Part bi4 + the body files) and info (PartInfo) through DataWriter; vtk/csv apart.
-    writer = DataWriter(dirdata, case, cfg, case_path.name, run_code, date0, head.case_pos_min,
-                        head.case_pos_max, binx=opts.sv_binx, info=opts.sv_info) \
-        if opts.sv_binx or opts.sv_info else None
-    binx = writer is not None and writer.binx
-    partfiles = PartFilesWriter(dirout, dirdata, case, vtk=opts.sv_vtk, csv=opts.sv_csv) \
-        if opts.sv_vtk or opts.sv_csv else None
-    parts_rows: list[dict] = []
+    return gauges
+
+
+def loop(sim: Simulation, rec: Recorder, gauges: GaugeSystem, tout: float, opts: RunOptions
+         ) -> SimulationAbort | None:
+    """The first PART, then steps until TimeMax (or -nsteps): after each step the gauges, then an
+    extra record and a PART when due. Returns the SimulationAbort that stopped the run, or None."""
+    nsteps = opts.nsteps
     cpart = int(opts.partbegin or 0)
-    state = {"last_wall": _time.perf_counter(), "last_step": sim.nstep, "dts": [], "dtmodif": 0,
-             "sim_start": _time.perf_counter(), "nout": dict(sim.nout), "maxcells": 0,
-             "first_step": sim.nstep, "cpu_start": _time.process_time()}
-
-    def save_part(cp: int) -> None:
-        st = sim.state
-        now = _time.perf_counter()
-        lo, hi, nct = sim.domain_box()
-        state["maxcells"] = max(state["maxcells"], nct)
-        out = sim.excluded.take()
-        nout_part = len(out[0])
-        dts = state["dts"]
-        npbin = int(sim.grid.beginb[sim.grid.ncells])
-        stats = {"NpTotal": case.np}
-        if sim.symplectic:
-            stats["SymplecticDtPre"] = sim.dtpre
-        nsteps_part = sim.nstep - state["last_step"]
-        stats.update(dtmean=(sim.time - (parts_rows[-1]["time"] if parts_rows else 0.0)) / nsteps_part
-                     if nsteps_part else 0.0, dtmin=min(dts) if dts else 0.0, dtmax=max(dts) if dts else 0.0,
-                     timesim=0.0, nct=nct, nctsize=sim.grid.ncells, npsim=st.np, npsize=len(st.idp),
-                     npnormal=st.np, npsave=st.np, npnew=0, noutpos=sim.nout[1], noutrho=sim.nout[2],
-                     noutmov=sim.nout[3], npbin=npbin, npbout=sim.npb - npbin, npf=st.np - sim.npb,
-                     npbper=0, npfper=0, cpualloc=0)
-        if writer is not None:
-            n = st.np
-            writer.part(cp, sim.time, sim.nstep, nout_part, (lo, hi), stats, st.idp[:n].copy(),
-                        st.pos[:n].copy(), st.vel[:n].copy(), st.rho[:n].copy())
-            writer.part_out(cp, sim.time, *out)
-        if partfiles is not None:
-            n = st.np
-            partfiles.part(cp, st.idp[:n], st.pos[:n], st.vel[:n], st.rho[:n])
-        partrun = now - state["last_wall"]
-        dnout = {m: sim.nout[m] - state["nout"][m] for m in (1, 2, 3)}
-        parts_rows.append(dict(part=cp, time=sim.time, steps=nsteps_part, dtsmin=sim.dtstep.dtmodif
-                               - state["dtmodif"], partrun=partrun, npsave=st.np, npsim=st.np,
-                               npout=nout_part, nct=nct, simrun=now - state["sim_start"], npb=sim.npb,
-                               npf=st.np - sim.npb, noutpos=dnout[1], noutrho=dnout[2], noutmov=dnout[3],
-                               dtmin=stats["dtmin"], dtmax=stats["dtmax"],
-                               mem=sum(a.nbytes for a in vars(st).values() if isinstance(a, np.ndarray))
-                               / 2 ** 20, npalloc=len(st.idp), nctalloc=sim.grid.ncells))
-        if cp == 0 or opts.partbegin == cp:
-            log(f"Part_{cp:04d}  {st.np:>11,} ({100.0 * st.np / case.np:.1f}%) particles successfully stored",
-                "", f"[Initialising simulation ({run_code})  {runlog.date_str()}]", *runlog.TABLE_HEAD)
-        else:
-            simdt = sim.time - parts_rows[-2]["time"]
-            rate = partrun / simdt if simdt > 0 else 0.0
-            elapsed = now - state["sim_start"]
-            total_rate = elapsed / max(sim.time - (parts_rows[0]["time"]), 1e-300)
-            finish = _dt.datetime.now() + _dt.timedelta(seconds=max(tmax - sim.time, 0.0) * total_rate)
-            log.part_row(cp, sim.time, sim.nstep, nsteps_part, st.np, nct, rate, finish)
-            if nout_part:
-                log(f"  Particles out: {nout_part:,}  (total out: {sum(sim.nout.values()):,})  -  "
-                    f"Current np: {st.np:,}")
-            log(f"  Dt: mean {stats['dtmean']:.6g}  min {stats['dtmin']:.6g}  max {stats['dtmax']:.6g}  "
-                f"(DtMin adjustments {sim.dtstep.dtmodif - state['dtmodif']})")
-        if binx and writer.motion_ref is not None:
-            writer.motion_ref_part(cp, sim.time, sim.nstep, sim.motion_ref_positions())
-        if binx and floatings is not None:
-            writer.float_info(floatings, cp)
-        if binx:
-            writer.flush_extra()
-        state.update(last_wall=now, last_step=sim.nstep, dts=[], dtmodif=sim.dtstep.dtmodif,
-                     nout=dict(sim.nout))
-        gauges.save(dirout)
-        log.flush()
-
-    def save_extra(cp: int) -> None:
-        """One extra-output record (-toutx) of the state now, labelled with PART number cp."""
-        writer.extra_record(cp, sim.time, sim.nstep,
-                            floatings.float_info_part(cp) if floatings is not None else None,
-                            sim.motion_ref_positions() if writer.motion_ref is not None else None)
-
-    extra = binx and toutx >= 0 and (motion is not None or floatings is not None)
-    if binx and (motion is not None or floatings is not None):
-        writer.start_motion_ref(*sim.motion_ref_setup())
-    if extra:
-        writer.start_extra(toutx, floatings)
-        save_extra(cpart)
-    save_part(cpart)
-    tnext = tout * (math.floor(sim.time / tout + 1e-9) + 1)
-    tnextx = next_extra_time(sim.time, toutx) if extra else math.inf
+    rec.start(cpart)
+    times = OutputTimes.after(sim.time, tout, rec.toutx, rec.extra)
     # The floatings keep their record (forces summed also during FtPause, step number) at both
-    # output times: Simulation.run_floatings compares the step end with tnext.
-    sim.tnext = min(tnext, tnextx)
-    bar = None
-    if runlog.is_terminal():
-        from tqdm import tqdm
-        bar = tqdm(total=tmax, unit="s(sim)",
-                   bar_format="{l_bar}{bar}| {n:.4f}/{total:.4f} s [{elapsed}<{remaining}]")
-        log.bar = bar
-    aborted = None
+    # output times: Simulation.run_floatings compares the step end with sim.tnext.
+    sim.tnext = times.next
+    with _progress(rec.log, rec.tmax) as progress:
+        try:
+            while sim.time < rec.tmax and (nsteps is None or sim.nstep < nsteps):
+                sim.step()
+                rec.step_done()
+                gauges.measure(sim)
+                progress(sim.time)
+                if sim.time >= times.textra:
+                    rec.save_extra(cpart + 1)
+                    times.extra_saved(sim.time)
+                if sim.time >= times.tpart or (nsteps is not None and sim.nstep >= nsteps):
+                    cpart += 1
+                    rec.save_part(cpart)
+                    times.part_saved(sim.time)
+                sim.tnext = times.next
+        except SimulationAbort as e:
+            return e
+        finally:
+            rec.close()
+    return None
+
+
+@contextmanager
+def _progress(log: runlog.RunLog, tmax: float):
+    """A progress bar of simulated time on an interactive terminal (Run.out's lines print above
+    it); yields the function that moves it to a time."""
+    if not runlog.is_terminal():
+        yield lambda t: None
+        return
+    from tqdm import tqdm
+    bar = tqdm(total=tmax, unit="s(sim)",
+               bar_format="{l_bar}{bar}| {n:.4f}/{total:.4f} s [{elapsed}<{remaining}]")
+    log.bar = bar
     try:
-        while sim.time < tmax and (opts.nsteps is None or sim.nstep < opts.nsteps):
-            sim.step()
-            state["dts"].append(sim.dtpre if sim.symplectic else sim.dt_stats[-1])
-            gauges.measure(sim)
-            if bar is not None:
-                bar.update(min(sim.time, tmax) - bar.n)
-            if sim.time >= tnextx:
-                save_extra(cpart + 1)
-                tnextx = next_extra_time(sim.time, toutx)
-            if sim.time >= tnext or (opts.nsteps is not None and sim.nstep >= opts.nsteps):
-                cpart += 1
-                save_part(cpart)
-                tnext = tout * (math.floor(sim.time / tout + 1e-9) + 1)
-            sim.tnext = min(tnext, tnextx)
-    except SimulationAbort as e:
-        aborted = e
+        yield lambda t: bar.update(min(t, tmax) - bar.n)
     finally:
-        if bar is not None:
-            bar.close()
-            log.bar = None
-        if binx:
-            writer.flush_extra()       # records after the last PART (or before an abort)
-    t_end = _time.perf_counter()
-    sim_run = t_end - state["sim_start"]
-    sim_cpu = _time.process_time() - state["cpu_start"]
-    total = t_end - t_start
+        bar.close()
+        log.bar = None
+
+
+def summary(opts: RunOptions, paths: RunPaths, stamp: RunStamp, rec: Recorder, times: RunTimes,
+            aborted: SimulationAbort | None) -> None:
+    """The end of Run.out (how the run ended, its totals, the files it wrote), RunPARTs.csv and
+    Run.csv (-svres)."""
+    log = rec.log
     log("", f"[Simulation {'aborted' if aborted else 'finished'}  {runlog.date_str()}]")
     if aborted:
         log(f"*** ABORTED: {aborted.oneline()}", "    (the last good PART written is kept)")
-    pss = case.np * max(sim.nstep - state["first_step"], 1) / max(sim_run, 1e-9)
-    log(f"Particles of simulation (initial): {case.np:,}",
-        f"DTs adjusted to DtMin............: {sim.dtstep.dtmodif:,}",
-        f"Excluded particles...............: {sum(sim.nout.values()):,}",
-        f"Total Runtime....................: {total:f} sec.",
-        f"Compile/cache-load time..........: {compile_s:f} sec. (not in the simulation runtime)",
-        f"Simulation Runtime...............: {sim_run:f} sec.",
-        f"Simulation CPU time (all threads): {sim_cpu:f} sec. (load of a shared machine shows here)",
-        f"Runtime per physical second......: {sim_run / max(sim.time, 1e-300):f} sec.",
-        f"Steps per second.................: {sim.nstep / max(sim_run, 1e-9):f}",
-        f"Particle-steps per second........: {pss:,.0f}",
-        f"Steps of simulation..............: {sim.nstep:,}",
-        f"PART files.......................: {len(parts_rows)}",
-        f"Maximum number of particles......: {case.np:,}",
-        f"Maximum number of cells..........: {state['maxcells']:,}",
-        "", "[Output files]",
-        "- Run.out....................: Log file of the simulation.",
-        "- Run.csv....................: One line CSV file with execution parameters and run data.",
-        "- RunPARTs.csv...............: Saves extra information of simulated PARTs.")
-    ddata = "" if dirdata == dirout else f"{opts.dirdataout.strip('/')}/"
-    listed = [(opts.sv_info, ddata + "PartInfo.ibi4",
-               "Binary file with execution information for each instant."),
-              (binx, ddata + "PartOut_000.obi4", "Binary file with particles excluded during simulation."),
-              (binx, ddata + "Part_????.bi4", "Binary file with particle data in different instants."),
-              (binx, ddata + "Part_Head.ibi4", "Binary file with basic information of simulation data."),
-              (opts.sv_vtk, "vtks/PartVtk_????.vtk", "VTK file with particle data (Idp, Vel, Rho, Type) "
-               "of each PART."),
-              (opts.sv_csv, ddata + "PartCsv_????.csv", "CSV file with particle data (Pos, Idp, Vel, Rho, "
-               "Type) of each PART.")]
-    log(*(f"- {name:.<27}: {text}" for on, name, text in listed if on))
-    if binx and writer.motion_ref is not None:
-        log("- data/PartMotionRef.ibi4....: Binary file with reference points of moving and floating bodies.")
-    if binx and floatings is not None:
-        log("- data/PartFloatInfo.ibi4....: Binary file with floating body data for each PART.")
-    if extra:
-        log("- data/PartMotionRef2.ibi4...: Extra binary file with reference points of moving and "
-            f"floating bodies (every {toutx:g} s).")
-        if floatings is not None:
-            log(f"- data/PartFloatInfo2.ibi4...: Extra binary file with floating data (every {toutx:g} s).")
-    for name in gauges.save(dirout):
-        log(f"- {name + ':':<27} gauge measurements (time and values, one row per output).")
-    log("", f"Finished execution (code={1 if aborted else 0}).")
+    log(*_totals_lines(rec, times), "", "[Output files]", *rec.output_lines(), "",
+        f"Finished execution (code={1 if aborted else 0}).")
     log.flush()
-    runlog.write_run_parts(dirout / "RunPARTs.csv", parts_rows)
+    runlog.write_run_parts(paths.dirout / "RunPARTs.csv", rec.rows)
     if opts.svres:
-        conf = (f"{case_path.name} - {'3D' if cfg.dim3 else '2D'} - DBC - "
-                f"{'Symplectic' if sim.symplectic else 'Verlet - (%d)' % int(params['VerletSteps'])} - "
-                f"{'Wendland' if sim.kernel == 2 else 'Cubic'} - "
-                f"Visco_{prm.PARAMETERS['ViscoTreatment'].choices[sim.visco_kind]}"
-                f"({float(params['Visco']):g}b{float(params['ViscoBoundFactor']):g})"
-                + (f" - DDT{sim.ddt}({float(params['DensityDTvalue']):g})" if sim.ddt else "")
-                + f" - RhopOut({float(params['RhopOutMin']):g}-{float(params['RhopOutMax']):g})")
-        runlog.write_run_csv(dirout / "Run.csv", [
-            opts.runname or case_path.name, f"{run_code}-{APP_NAME}", date0, f"{case.np:,}", f"{sim_run:f}",
-            f"{sim_run / max(sim.time, 1e-300):f}", f"{total:f}", "0", "0", "0", f"{sim.nstep:,}", "",
-            f"{sim.time:f}", str(len(parts_rows)), f"{sum(sim.nout.values()):,}", f"{case.np:,}",
-            f"{state['maxcells']:,}", "CPU",
-            f"CellsFull - Pos-Double - numba(Threads:{numba.get_num_threads()})",
-            conf, f"{case.nb:,}", f"{case.nfixed:,}", f"{cfg.dp:f}", f"{cfg.h:f}", f"{sim.nout[2]:,}",
-            f"{sim.nout[3]:,}", f"{compile_s:f}"])
-    if aborted:
-        raise aborted
-    return 0
+        runlog.write_run_csv(paths.dirout / "Run.csv", _run_csv_values(opts, paths, stamp, rec, times))
+
+
+def _totals_lines(rec: Recorder, times: RunTimes) -> list[str]:
+    """Run.out's closing figures: particles, exclusions, run times and rates, steps, PARTs, cells."""
+    sim, case, t = rec.sim, rec.case, times
+    pss = case.np * max(sim.nstep - rec.clock.first_step, 1) / max(t.simulation, 1e-9)
+    return [f"Particles of simulation (initial): {case.np:,}",
+            f"DTs adjusted to DtMin............: {sim.dtstep.dtmodif:,}",
+            f"Excluded particles...............: {sum(sim.nout.values()):,}",
+            f"Total Runtime....................: {t.total:f} sec.",
+            f"Compile/cache-load time..........: {t.compile:f} sec. (not in the simulation runtime)",
+            f"Simulation Runtime...............: {t.simulation:f} sec.",
+            f"Simulation CPU time (all threads): {t.cpu:f} sec. (load of a shared machine shows here)",
+            f"Runtime per physical second......: {t.simulation / max(sim.time, 1e-300):f} sec.",
+            f"Steps per second.................: {sim.nstep / max(t.simulation, 1e-9):f}",
+            f"Particle-steps per second........: {pss:,.0f}",
+            f"Steps of simulation..............: {sim.nstep:,}",
+            f"PART files.......................: {len(rec.rows)}",
+            f"Maximum number of particles......: {case.np:,}",
+            f"Maximum number of cells..........: {rec.clock.maxcells:,}"]
+
+
+def _run_csv_values(opts: RunOptions, paths: RunPaths, stamp: RunStamp, rec: Recorder, times: RunTimes
+                    ) -> list[str]:
+    """Run.csv's data row (columns of ``runlog.RUN_CSV_HEADER``)."""
+    sim, case, cfg, t = rec.sim, rec.case, rec.sim.cfg, times
+    p = cfg.params
+    conf = (f"{paths.case.name} - {'3D' if cfg.dim3 else '2D'} - DBC - "
+            f"{'Symplectic' if sim.symplectic else 'Verlet - (%d)' % int(p['VerletSteps'])} - "
+            f"{'Wendland' if sim.kernel == 2 else 'Cubic'} - "
+            f"Visco_{prm.PARAMETERS['ViscoTreatment'].choices[sim.visco_kind]}"
+            f"({float(p['Visco']):g}b{float(p['ViscoBoundFactor']):g})"
+            + (f" - DDT{sim.ddt}({float(p['DensityDTvalue']):g})" if sim.ddt else "")
+            + f" - RhopOut({float(p['RhopOutMin']):g}-{float(p['RhopOutMax']):g})")
+    return [opts.runname or paths.case.name, f"{stamp.code}-{APP_NAME}", stamp.date, f"{case.np:,}",
+            f"{t.simulation:f}", f"{t.simulation / max(sim.time, 1e-300):f}", f"{t.total:f}", "0", "0", "0",
+            f"{sim.nstep:,}", "", f"{sim.time:f}", str(len(rec.rows)), f"{sum(sim.nout.values()):,}",
+            f"{case.np:,}", f"{rec.clock.maxcells:,}", "CPU",
+            f"CellsFull - Pos-Double - numba(Threads:{numba.get_num_threads()})", conf, f"{case.nb:,}",
+            f"{case.nfixed:,}", f"{cfg.dp:f}", f"{cfg.h:f}", f"{sim.nout[2]:,}", f"{sim.nout[3]:,}",
+            f"{t.compile:f}"]
