@@ -16,6 +16,11 @@ TYPE_FLUID = 3
 TYPE_CODE: dict[str, int] = {"fixed": TYPE_FIXED, "moving": TYPE_MOVING, "floating": TYPE_FLOATING,
                              "fluid": TYPE_FLUID}
 
+#: ``ViscoTreatment`` execution parameter (solver-numerics §1.5).
+VISCO_ARTIFICIAL = 1
+VISCO_LAMINARSPS = 2
+VISCO_LAMINAR = 3
+
 #: Kernel support radius in units of h (both kernels): KernelSize = 2 h.
 KERNEL_SUPPORT_FACTOR = 2.0
 

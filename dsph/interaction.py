@@ -4,7 +4,8 @@ One numba pair loop (:func:`interact`) serves ComputeForces (boundary targets, f
 ``measuretool.forces``) and PartVTK's ``-vars:+ace,+vor`` (any targets, all neighbours,
 :func:`acceleration_vorticity`).
 
-Momentum equation (solver-numerics §2.3-2.5, with the case's kernel):
+Momentum equation (solver-numerics §2.3-2.5, with the case's kernel; the pair terms are
+:mod:`dsph.momentum`'s, as in the solver):
 
 .. math::
     \mathbf a_a = -\sum_b m_b\Big[\frac{p_a+p_b}{\rho_a\rho_b} + T_{ab} + \Pi_{ab}\Big]
@@ -45,16 +46,12 @@ import numpy as np
 from numba import njit, prange
 
 from dsph.cells import CellList, block_bounds, build_cell_list, cell_of_point, row_range
-from dsph.constants import TYPE_FIXED, TYPE_MOVING
+from dsph.constants import TYPE_FIXED, TYPE_MOVING, VISCO_ARTIFICIAL, VISCO_LAMINAR
 from dsph.eos import sound_speed
 from dsph.errors import DsphError
-from dsph.kernels import (KERNEL_CUBIC, KERNEL_R2_MIN, KERNEL_WENDLAND, KernelConstants, cubic_fac,
-                          cubic_tensil, wendland_fac)
+from dsph.kernels import KERNEL_R2_MIN, KERNEL_WENDLAND, KernelConstants, kernel_fac
+from dsph.momentum import laminar_coef, momentum_coefs
 from dsph.toolargs import Option
-
-# ViscoTreatment codes (solver-numerics §1.5).
-VISCO_ARTIFICIAL = 1
-VISCO_LAMINAR = 3
 
 
 def interaction_kernel(h: float, dim: int, distinter_2h: float | None = None,
@@ -198,34 +195,25 @@ def _interact(tpos, tvel, trho, tpress, twall, npos, nvel, nrho, npress, nmass, 
                     if rr2 > ks2 or rr2 < r2min:
                         continue
                     rb, pb = nrho[b], npress[b]
-                    if kind == KERNEL_CUBIC:
-                        fac = cubic_fac(rr2, h, c1, d1, c2)
-                    else:
-                        fac = wendland_fac(rr2, h, bwenh)
+                    fac = kernel_fac(rr2, kind, h, bwenh, c1, d1, c2)
                     frx, fry, frz = fac * dx, fac * dy, fac * dz
                     dvx = tvel[a, 0] - nvel[b, 0]
                     dvy = tvel[a, 1] - nvel[b, 1]
                     dvz = tvel[a, 2] - nvel[b, 2]
                     massb = nmass[b]
                     if do_ace:
-                        if kind == KERNEL_CUBIC:
-                            prs = (pa + pb) / (ra * rb) + cubic_tensil(rr2, h, a2, a24, odwdp, pa, ra, pb, rb)
-                        else:
-                            prs = (pa + pb) / (ra * rb)
                         visco = visco_wall if (awall or nwall[b] != 0) else visco_fluid
-                        pi = f32(0.0)
-                        if vtype == VISCO_ARTIFICIAL:
-                            dot = dvx * dx + dvy * dy + dvz * dz
-                            if dot < 0:
-                                amubar = hvisc * dot / (rr2 + eta2)
-                                pi = -visco * cs0 * amubar / ((ra + rb) * f32(0.5))
-                        p1 = -massb * (prs + pi)
-                        ax += p1 * frx
-                        ay += p1 * fry
-                        az += p1 * frz
+                        dot = dvx * dx + dvy * dy + dvz * dz
+                        c_p, c_v = momentum_coefs(pa, pb, ra, rb, massb, rr2, dot, dot / (rr2 + eta2), visco,
+                                                  cs0, hvisc, vtype == VISCO_ARTIFICIAL, kind, h, a2, a24,
+                                                  odwdp)
+                        c = c_p - c_v
+                        ax += c * frx
+                        ay += c * fry
+                        az += c * frz
                         if vtype != VISCO_ARTIFICIAL:
-                            lam = massb * (f32(4.0) * visco / ((rr2 + eta2) * (ra + rb))) \
-                                * (dx * frx + dy * fry + dz * frz)
+                            dot3 = dx * frx + dy * fry + dz * frz
+                            lam = laminar_coef(rr2, eta2, ra, rb, visco, dot3, massb)
                             ax += lam * dvx
                             ay += lam * dvy
                             az += lam * dvz

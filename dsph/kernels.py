@@ -175,6 +175,15 @@ def cubic_fac(rr2: float, h: float, c1: float, d1: float, c2: float) -> float:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def kernel_fac(rr2: float, kernel: int, h: float, bwenh: float, c1: float, d1: float, c2: float) -> float:
+    r""":math:`F=\frac1r\frac{dW}{dr}` of ``kernel`` (:data:`KERNEL_WENDLAND`: :func:`wendland_fac`, else
+    :func:`cubic_fac`); a constant ``kernel`` compiles the other branch out."""
+    if kernel == KERNEL_WENDLAND:
+        return wendland_fac(rr2, h, bwenh)
+    return cubic_fac(rr2, h, c1, d1, c2)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def cubic_tensil(rr2: float, h: float, a2: float, a24: float, od_wdeltap: float,
                  prs1: float, rho1: float, prs2: float, rho2: float) -> float:
     r"""Tensile correction of the cubic kernel (GetKernelCubic_Tensil, solver-numerics §1.3):

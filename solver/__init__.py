@@ -2,7 +2,7 @@
 
 Layout follows the phases of a step: :mod:`solver.neighbours` (cell division),
 :mod:`solver.interaction` (the three SPH passes, built from :mod:`solver.eos`,
-:mod:`solver.viscosity`, :mod:`solver.density_diffusion`), :mod:`solver.timestep`,
+:mod:`dsph.momentum`, :mod:`solver.density_diffusion`), :mod:`solver.timestep`,
 :mod:`solver.integrators`, :mod:`solver.motion` / :mod:`solver.floating` (bodies),
 :mod:`solver.gauges`, and the driver :mod:`solver.simulation` behind :mod:`solver.cli`.
 """

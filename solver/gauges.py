@@ -35,22 +35,11 @@ from numba import njit, prange
 
 from dsph.atomic import write_text
 from dsph.errors import DsphError
-from dsph.kernels import KernelConstants, wendland_fac, wendland_wab
+from dsph.constants import TYPE_FLUID
+from dsph.kernels import KERNEL_R2_MIN, KERNEL_WENDLAND, KernelConstants, wendland_fac, wendland_wab
+from dsph.momentum import momentum_coefs
 from solver.eos import compute_pressure
-from solver.interaction import C_ETA2, C_RHO0, C_VISCOB
-from solver.viscosity import artificial_coef
-
-TYPE_FLUID = 3
-
-
-@njit(cache=True, error_model="numpy")
-def _cell_range(x, y, z, mapmin, scell, ncx, ncy, ncz, dim3):
-    """Cell ranges (x0, x1, y0, y1, z0, z1) around a point; empty when the point is far outside."""
-    cx = int(math.floor((x - mapmin[0]) / scell))
-    cy = int(math.floor((y - mapmin[1]) / scell)) if dim3 else 0
-    cz = int(math.floor((z - mapmin[2]) / scell))
-    return (max(cx - 1, 0), min(cx + 1, ncx - 1), max(cy - 1, 0), min(cy + 1, ncy - 1),
-            max(cz - 1, 0), min(cz + 1, ncz - 1))
+from solver.interaction import C_ETA2, C_RHO0, C_VISCOB, near_cells
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -69,7 +58,7 @@ def point_sums(points, shifts, pos, vel, rho, ptype, mass, beginf, mapmin, scell
             px = points[i, 0] - shifts[s, 0]
             py = points[i, 1] - shifts[s, 1]
             pz = points[i, 2] - shifts[s, 2]
-            x0, x1, y0, y1, z0, z1 = _cell_range(px, py, pz, mapmin, scell, ncx, ncy, ncz, dim3)
+            x0, x1, y0, y1, z0, z1 = near_cells(px, py, pz, mapmin, scell, ncx, ncy, ncz, dim3)
             if x0 > x1:
                 continue
             for z in range(z0, z1 + 1):
@@ -104,6 +93,7 @@ def boundary_force(sel, shifts, pos, vel, rho, press, ptype, mass, massb, beginf
     viscosity, §2.3-2.4, float32), periodic images included as in :func:`point_sums`; the force
     is ``massb * sum`` (see module docstring)."""
     fourh2 = np.float32(2.0 * h) ** 2
+    zero = np.float32(0.0)
     for k in prange(sel.shape[0]):
         a = sel[k]
         ax = np.float32(0.0)
@@ -113,7 +103,7 @@ def boundary_force(sel, shifts, pos, vel, rho, press, ptype, mass, massb, beginf
             pax = pos[a, 0] - shifts[s, 0]
             pay = pos[a, 1] - shifts[s, 1]
             paz = pos[a, 2] - shifts[s, 2]
-            x0, x1, y0, y1, z0, z1 = _cell_range(pax, pay, paz, mapmin, scell, ncx, ncy, ncz, dim3)
+            x0, x1, y0, y1, z0, z1 = near_cells(pax, pay, paz, mapmin, scell, ncx, ncy, ncz, dim3)
             if x0 > x1:
                 continue
             for z in range(z0, z1 + 1):
@@ -126,16 +116,16 @@ def boundary_force(sel, shifts, pos, vel, rho, press, ptype, mass, massb, beginf
                         dry = np.float32(pay - pos[b, 1])
                         drz = np.float32(paz - pos[b, 2])
                         rr2 = drx * drx + dry * dry + drz * drz
-                        if rr2 <= fourh2 and rr2 >= np.float32(1e-18):
+                        if rr2 <= fourh2 and rr2 >= np.float32(KERNEL_R2_MIN):
                             fac = wendland_fac(rr2, h, bwenh)
                             dvx = vel[a, 0] - vel[b, 0]
                             dvy = vel[a, 1] - vel[b, 1]
                             dvz = vel[a, 2] - vel[b, 2]
                             dot = drx * dvx + dry * dvy + drz * dvz
-                            pi = artificial_coef(dot, dot / (rr2 + eta2), rho[a], rho[b], alpha, cs0, h,
-                                                 mass[b])
-                            prs = (press[a] + press[b]) / (rho[a] * rho[b]) * mass[b]
-                            c = -(prs + pi) * fac
+                            c_p, c_v = momentum_coefs(press[a], press[b], rho[a], rho[b], mass[b], rr2, dot,
+                                                      dot / (rr2 + eta2), alpha, cs0, h, True,
+                                                      KERNEL_WENDLAND, h, zero, zero, zero)
+                            c = (c_p - c_v) * fac
                             ax += c * drx
                             ay += c * dry
                             az += c * drz

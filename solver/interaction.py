@@ -32,9 +32,11 @@ from llvmlite import ir
 from numba import njit, prange, types
 from numba.extending import intrinsic
 
-from dsph.kernels import KernelConstants, cubic_fac, cubic_tensil, wendland_fac
+from dsph.constants import TYPE_FIXED, TYPE_FLOATING, TYPE_FLUID, VISCO_ARTIFICIAL, VISCO_LAMINARSPS
+from dsph.kernels import KERNEL_WENDLAND, KernelConstants
+from dsph.kernels import kernel_fac as _kernel_fac
+from dsph.momentum import laminar_coef, momentum_coefs
 from solver.density_diffusion import fourtakas, molteni, root_series
-from solver.viscosity import artificial_coef, laminar_coef
 
 # Indices into the float32 constant array.
 C_H, C_FOURH2, C_ETA2, C_KA, C_KB, C_KC, C_KD, C_KE, C_KF = range(9)
@@ -43,9 +45,6 @@ C_MASSF, C_MASSB, C_MASSF12 = range(16, 19)
 C_ROOT1, C_ROOT2, C_ROOT3, C_ROOT4 = range(19, 23)   # series of (1+u)^(1/gamma), solver.density_diffusion
 N_CONSTANTS = 23
 
-KERNEL_CUBIC, KERNEL_WENDLAND = 1, 2
-VISCO_ARTIFICIAL, VISCO_LAMINARSPS, VISCO_LAMINAR = 1, 2, 3
-TYPE_FIXED, TYPE_MOVING, TYPE_FLOATING, TYPE_FLUID = 0, 1, 2, 3
 
 ALMOSTZERO = np.float32(1e-18)
 #: Strip loops run over whole blocks of VW candidates (the tail masked), so they vectorise with
@@ -92,10 +91,10 @@ def pack_constants(*, h: float, kernel: int, dim3: bool, cs0: float, visco: floa
 
 @njit(cache=True, inline="always", error_model="numpy")
 def kernel_fac(rr2, cte, kernel):
-    """:math:`F=\\frac1r\\frac{dW}{dr}` of the chosen kernel (float32, :mod:`dsph.kernels`)."""
-    if kernel == KERNEL_WENDLAND:
-        return wendland_fac(rr2, cte[C_H], cte[C_KB])
-    return cubic_fac(rr2, cte[C_H], cte[C_KB], cte[C_KC], cte[C_KD])
+    """:math:`F=\\frac1r\\frac{dW}{dr}` of the chosen kernel from the packed constants
+    (:func:`dsph.kernels.kernel_fac`; KB is bwenh for Wendland, KB, KC, KD are c1, d1, c2 for the
+    cubic spline)."""
+    return _kernel_fac(rr2, kernel, cte[C_H], cte[C_KB], cte[C_KB], cte[C_KC], cte[C_KD])
 
 
 @intrinsic
@@ -189,22 +188,24 @@ def _candidate(b, b1, pax, pay, paz, px, py, pz, fourh2, dim3):
 
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
-def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, acc, taua, dim3, kernel,
-                 visco_kind, ddt, ddt_series, floating, shift, boundp2):
+def _pair_sums(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, acc, taua, dim3, kernel, visco_kind,
+               ddt, ddt_series, floating, shift, boundp2, bound_target):
     """Sum the contributions of particles ``b0..b1`` (one contiguous cell strip) on particle a.
 
     ``acc`` = (ace.x, ace.y, ace.z, rhodot, ddt sum, viscdt max (float bits, :func:`f32_bits`),
     DDT cancellations, gradC.x, gradC.y, gradC.z, div r, shifting cancellations, and with
     Laminar+SPS the velocity-gradient sums xx, xy+yx, xz+zx, yy, yz+zy, zz); the updated tuple is
-    returned.  Momentum §2.3 (pressure :math:`(p_a+p_b)/(\\rho_a\\rho_b)` + tensile term),
-    viscosity §2.4/2.5, continuity §2.6 (:math:`m_b\\mathbf v_{ab}\\cdot\\nabla W\\,\\rho_a/\\rho_b`),
-    DDT §2.7 (a DBC neighbour cancels DDT 1 and 2, a light floating neighbour cancels DDT 1,
-    DDT 2/3 skip floating neighbours), viscous dt term §2.9, shifting sums of §8
-    (:math:`\\nabla C_a=\\sum_b V_b\\nabla_aW_{ab}`,
+    returned.  A fluid or floating target (``bound_target`` False) gets: momentum §2.3 (pressure
+    :math:`(p_a+p_b)/(\\rho_a\\rho_b)` + tensile term), viscosity §2.4/2.5, continuity §2.6
+    (:math:`m_b\\mathbf v_{ab}\\cdot\\nabla W\\,\\rho_a/\\rho_b`), DDT §2.7 (a DBC neighbour cancels
+    DDT 1 and 2, a light floating neighbour cancels DDT 1, DDT 2/3 skip floating neighbours),
+    viscous dt term §2.9, shifting sums of §8 (:math:`\\nabla C_a=\\sum_b V_b\\nabla_aW_{ab}`,
     :math:`\\nabla\\cdot\\mathbf r_a=-\\sum_b V_b\\mathbf r_{ab}\\cdot\\nabla_aW_{ab}`), cancelled by
     any boundary or floating neighbour (mode 1) or fixed neighbour (mode 2); Laminar+SPS (§2.5)
     with ``taua`` = :math:`\\tilde\\tau_a` (xx, xy, xz, yy, yz, zz) and the packed
-    :math:`\\tilde\\tau` (0 for boundary and floating neighbours).
+    :math:`\\tilde\\tau` (0 for boundary and floating neighbours).  ``boundp2``: the strip holds
+    boundary (fixed or moving) particles.  A boundary target (``bound_target``, DBC §2.8) gets
+    the continuity sum and the viscous dt term only.
 
     The loop runs over whole blocks of :data:`VW` candidates without branches, so that it
     vectorises: a candidate outside the support (or past ``b1``, in the next strip or the padding)
@@ -230,23 +231,34 @@ def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, acc, 
             if floating:
                 ftp2 = inside & (ptype[b] == TYPE_FLOATING)
                 massb = mass[b]
-                if ddt == 1:
+                if ddt == 1 and not bound_target:
                     ncancel += np.int32(ftp2 & (massb <= cte[C_MASSF12]))
         rhob = rho[b]
         prb = press[b]
-        # Momentum: pressure (+ cubic tensile correction).
-        prs = (pra + prb) / (rhoa * rhob)
-        if kernel == KERNEL_CUBIC:
-            prs += cubic_tensil(rr2, cte[C_H], cte[C_KA], cte[C_KE], cte[C_KF], pra, rhoa, prb, rhob)
-        p_vpm = -prs * massb
-        acx += p_vpm * frx
-        if dim3:
-            acy += p_vpm * fry
-        acz += p_vpm * frz
-        # Continuity.
         dvx = vax - vx[b]
         dvy = (vay - vy[b]) if dim3 else zero
         dvz = vaz - vz[b]
+        if dim3:
+            dot = drx * dvx + dry * dvy + drz * dvz
+        else:
+            dot = drx * dvx + drz * dvz
+        dot_rr2 = dot / (rr2 + eta2)
+        alpha = cte[C_VISCOB] if boundp2 else cte[C_VISCO]
+        if not bound_target:
+            # Momentum: pressure, cubic tensile correction, artificial viscosity (dsph.momentum).
+            p_vpm, pi_visc = momentum_coefs(pra, prb, rhoa, rhob, massb, rr2, dot, dot_rr2, alpha, cte[C_CS0],
+                                            cte[C_H], visco_kind == VISCO_ARTIFICIAL, kernel, cte[C_H],
+                                            cte[C_KA], cte[C_KE], cte[C_KF])
+            acx += p_vpm * frx
+            if dim3:
+                acy += p_vpm * fry
+            acz += p_vpm * frz
+            if visco_kind == VISCO_ARTIFICIAL:
+                acx -= pi_visc * frx
+                if dim3:
+                    acy -= pi_visc * fry
+                acz -= pi_visc * frz
+        # Continuity.
         if dim3:
             arp += massb * (dvx * frx + dvy * fry + dvz * frz) * (rhoa / rhob)
             dot3 = drx * frx + dry * fry + drz * frz
@@ -254,7 +266,7 @@ def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, acc, 
             arp += massb * (dvx * frx + dvz * frz) * (rhoa / rhob)
             dot3 = drx * frx + drz * frz
         # Density diffusion; its cancellation is counted here and applied by the caller.
-        if ddt != 0:
+        if ddt != 0 and not bound_target:
             if boundp2:
                 if ddt <= 2:
                     ncancel += np.int32(inside)
@@ -266,7 +278,7 @@ def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, acc, 
                                (cte[C_ROOT1], cte[C_ROOT2], cte[C_ROOT3], cte[C_ROOT4]), ddt_series)
                 dl += zero if ftp2 else dd
         # Shifting sums (boundary neighbours with massbound and their own density).
-        if shift != 0:
+        if shift != 0 and not bound_target:
             if shift == 1:
                 nscancel += np.int32(inside) if boundp2 else np.int32(ftp2)
             elif shift == 2 and boundp2:
@@ -276,22 +288,10 @@ def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, acc, 
             sgy += vb * fry
             sgz += vb * frz
             sdiv -= vb * dot3
-        # Viscosity and viscous dt term.
-        if dim3:
-            dot = drx * dvx + dry * dvy + drz * dvz
-        else:
-            dot = drx * dvx + drz * dvz
-        dot_rr2 = dot / (rr2 + eta2)
+        # Viscous dt term, then laminar viscosity (and SPS).
         vbits = f32_bits(dot_rr2 if dot_rr2 > zero else zero)
         visc = vbits if vbits > visc else visc
-        alpha = cte[C_VISCOB] if boundp2 else cte[C_VISCO]
-        if visco_kind == VISCO_ARTIFICIAL:
-            pi_visc = artificial_coef(dot, dot_rr2, rhoa, rhob, alpha, cte[C_CS0], cte[C_H], massb)
-            acx -= pi_visc * frx
-            if dim3:
-                acy -= pi_visc * fry
-            acz -= pi_visc * frz
-        else:
+        if not bound_target and visco_kind != VISCO_ARTIFICIAL:
             if visco_kind == VISCO_LAMINARSPS:
                 # Velocity gradient (-V_b v_ab (x) gradW) and SPS stress term m_b (tau_a+tau_b).gradW.
                 volp2 = -massb / rhob
@@ -326,41 +326,6 @@ def _fluid_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, acc, 
             gxx, gxy, gxz, gyy, gyz, gzz)
 
 
-@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
-def _bound_range(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pk, cte, arp, visc, dim3, kernel, floating):
-    """Continuity (§2.8) and viscous dt term of boundary particle a from fluid/floating b0..b1.
-
-    Returns the updated ``(rhodot, viscdt max as float bits)``; masked whole blocks of :data:`VW`
-    candidates as in :func:`_fluid_range`.
-    """
-    px, py, pz, vx, vy, vz, rho, press, mass, ptype, tau = pk
-    fourh2 = cte[C_FOURH2]
-    eta2 = cte[C_ETA2]
-    zero = np.float32(0.0)
-    # Unsigned indices: no negative-index wraparound, so the loads stay contiguous vector loads.
-    for b in range(np.uint64(b0), np.uint64(b0 + ((b1 - b0 + VW - 1) // VW) * VW)):
-        drx, dry, drz, rr2, inside = _candidate(b, b1, pax, pay, paz, px, py, pz, fourh2, dim3)
-        fac = kernel_fac(rr2, cte, kernel)
-        frx = fac * drx
-        frz = fac * drz
-        massb = mass[b] if floating else cte[C_MASSF]
-        rhob = rho[b]
-        dvx = vax - vx[b]
-        dvz = vaz - vz[b]
-        if dim3:
-            fry = fac * dry
-            dvy = vay - vy[b]
-            arp += massb * (dvx * frx + dvy * fry + dvz * frz) * (rhoa / rhob)
-            dot = drx * dvx + dry * dvy + drz * dvz
-        else:
-            arp += massb * (dvx * frx + dvz * frz) * (rhoa / rhob)
-            dot = drx * dvx + drz * dvz
-        dot_rr2 = dot / (rr2 + eta2)
-        vbits = f32_bits(dot_rr2 if dot_rr2 > zero else zero)
-        visc = vbits if vbits > visc else visc
-    return arp, visc
-
-
 @njit(cache=True, inline="always", error_model="numpy")
 def strip_reach(cte):
     """Half-width in x of the candidate range of a strip: 2h, widened by 1e-5 so that no pair the
@@ -385,37 +350,31 @@ def trimmed_strip(begin, c0, c1, px, qx, reach):
 
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
-def fluid_cells(begin, rng, ncx, ncy, qx, qy, qz, vax, vay, vaz, rhoa, pra, pk, cte, acc, taua, dim3, kernel,
-                visco_kind, ddt, ddt_series, floating, shift, boundp2):
-    """:func:`_fluid_range` over every x strip of the cells ``rng`` around point q (the particle
-    or one of its periodic images); ``begin`` is the boundary or the fluid begin table."""
-    x0, x1, y0, y1, z0, z1 = rng
-    if x0 <= x1:
-        reach = strip_reach(cte)
-        for z in range(z0, z1 + 1):
-            for y in range(y0, y1 + 1):
-                base = ncx * (y + ncy * z)
-                b0, b1 = trimmed_strip(begin, base + x0, base + x1, pk[0], qx, reach)
-                acc = _fluid_range(b0, b1, qx, qy, qz, vax, vay, vaz, rhoa,
-                                   pra, pk, cte, acc, taua, dim3, kernel, visco_kind, ddt, ddt_series,
-                                   floating, shift, boundp2)
+def neighbour_sums(begin, cella, shifts, mapmin, scell, ncx, ncy, ncz, pax, pay, paz, vax, vay, vaz, rhoa,
+                   pra, pk, cte, acc, taua, dim3, kernel, visco_kind, ddt, ddt_series, floating, shift,
+                   periodic, boundp2, bound_target):
+    """:func:`_pair_sums` over the neighbours of particle a in one block (``begin``: the boundary
+    or the fluid begin table): every x strip of the 3x3(x3) cells around ``cella``, then, with
+    ``periodic``, of the cells around each periodic image :math:`\\mathbf r_a-\\mathbf s` for the
+    further ``shifts`` (the zero shift first).  Without ``periodic`` the image loop is one pass."""
+    nshift = shifts.shape[0] if periodic else 1
+    reach = strip_reach(cte)
+    for k in range(nshift):
+        if k == 0:
+            qx, qy, qz = pax, pay, paz
+            x0, x1, y0, y1, z0, z1 = cell_ranges(cella[0], cella[1], cella[2], ncx, ncy, ncz, dim3)
+        else:
+            qx, qy, qz = pax - shifts[k, 0], pay - shifts[k, 1], paz - shifts[k, 2]
+            x0, x1, y0, y1, z0, z1 = near_cells(qx, qy, qz, mapmin, scell, ncx, ncy, ncz, dim3)
+        if x0 <= x1:
+            for z in range(z0, z1 + 1):
+                for y in range(y0, y1 + 1):
+                    base = ncx * (y + ncy * z)
+                    b0, b1 = trimmed_strip(begin, base + x0, base + x1, pk[0], qx, reach)
+                    acc = _pair_sums(b0, b1, qx, qy, qz, vax, vay, vaz, rhoa, pra, pk, cte, acc, taua, dim3,
+                                     kernel, visco_kind, ddt, ddt_series, floating, shift, boundp2,
+                                     bound_target)
     return acc
-
-
-@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
-def bound_cells(begin, rng, ncx, ncy, qx, qy, qz, vax, vay, vaz, rhoa, pk, cte, arp, visc, dim3, kernel,
-                floating):
-    """:func:`_bound_range` over every x strip of the fluid cells ``rng`` around point q."""
-    x0, x1, y0, y1, z0, z1 = rng
-    if x0 <= x1:
-        reach = strip_reach(cte)
-        for z in range(z0, z1 + 1):
-            for y in range(y0, y1 + 1):
-                base = ncx * (y + ncy * z)
-                b0, b1 = trimmed_strip(begin, base + x0, base + x1, pk[0], qx, reach)
-                arp, visc = _bound_range(b0, b1, qx, qy, qz, vax, vay, vaz,
-                                         rhoa, pk, cte, arp, visc, dim3, kernel, floating)
-    return arp, visc
 
 
 _PASS_CACHE: dict = {}
@@ -432,26 +391,33 @@ def make_passes(dim3: bool, kernel: int, visco_kind: int, ddt: int, floating: bo
     Both read the neighbours from the packed pair data ``pk`` (:func:`new_pairdata`, filled by
     :func:`pack_pairdata` from the particle arrays before every interaction).
     ``fluid_pass(npb, npt, pk, cell, beginb, beginf, ncx, ncy, ncz, cte, ace, ar, viscdt, shiftacc,
-    gradvel)`` writes ``ace[a]``, ``ar[a]``, ``viscdt[a]`` and, with shifting (mode 1-3),
-    ``shiftacc[a]`` = (gradC, div r) or ``shiftacc[a, 0] = inf`` when shifting is off for a, and
-    with Laminar+SPS the velocity-gradient sums ``gradvel[a]``, for ``a in [npb, npt)``;
-    ``bound_pass(npb, pk, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt)`` writes ``ar`` and
-    ``viscdt`` of ``[0, npb)``.  ``cell`` holds the (cx, cy, cz) cell of every particle,
-    ``beginb``/``beginf`` the first index of every cell in the boundary / fluid block (length
-    ncells+1, cell index ``cx + ncx*(cy + ncy*cz)``).  Summation grouping as DualSPHysics:
-    ``ace = ff + fb``, ``rhodot = (ff + fb) + (Dff + Dfb)``.
+    gradvel, shifts, mapmin, scell)`` writes ``ace[a]``, ``ar[a]``, ``viscdt[a]`` and, with
+    shifting (mode 1-3), ``shiftacc[a]`` = (gradC, div r) or ``shiftacc[a, 0] = inf`` when
+    shifting is off for a, and with Laminar+SPS the velocity-gradient sums ``gradvel[a]``, for
+    ``a in [npb, npt)``; ``bound_pass(npb, pk, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt, shifts,
+    mapmin, scell)`` writes ``ar`` and ``viscdt`` of ``[0, npb)``.  ``cell`` holds the (cx, cy, cz)
+    cell of every particle, ``beginb``/``beginf`` the first index of every cell in the boundary /
+    fluid block (length ncells+1, cell index ``cx + ncx*(cy + ncy*cz)``).  Summation grouping as
+    DualSPHysics: ``ace = ff + fb``, ``rhodot = (ff + fb) + (Dff + Dfb)``.
 
-    ``periodic=True`` (:mod:`solver.periodic`) compiles the variant with periodic images: both
-    passes take three more arguments, ``shifts`` ((n, 3) float64 image offsets, the zero shift
-    first), ``mapmin`` and ``scell``; after the ordinary cells, the neighbours of ``r_a - s`` for
-    every further shift ``s`` are summed in the cells around that point.  The non-periodic
-    variant compiles those loops out (no per-pair cost).
+    ``periodic=True`` (:mod:`solver.periodic`) compiles the variant with periodic images: after
+    the ordinary cells, the neighbours of ``r_a - s`` for every further row ``s`` of ``shifts``
+    ((n, 3) float64 image offsets, the zero shift first) are summed in the cells around that point
+    (``mapmin``, ``scell``: the map grid).  The other variants take :data:`NO_IMAGES` and compile
+    the image loop out (no per-pair cost).
+
+    The options are constants of the closures below, so each variant is its own compiled code
+    (no per-pair branch on them); numba caches each variant on disk, keyed by those constants.
     """
     key = (bool(dim3), int(kernel), int(visco_kind), int(ddt), bool(floating), int(shift), bool(periodic),
            bool(ddt_series) and ddt in (2, 3))
     if key not in _PASS_CACHE:
         _PASS_CACHE[key] = _build_passes(*key)
     return _PASS_CACHE[key]
+
+
+#: ``(shifts, mapmin, scell)`` of a run without periodic images.
+NO_IMAGES = (np.zeros((1, 3)), np.zeros(3), 1.0)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -470,123 +436,109 @@ def cell_ranges(cx, cy, cz, ncx, ncy, ncz, dim3):
             min(cy + 1, ncy - 1) if dim3 else 0, max(cz - 1, 0), min(cz + 1, ncz - 1))
 
 
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+def fluid_particle(a, pk, cella, beginb, beginf, ncx, ncy, ncz, cte, shifts, mapmin, scell, dim3, kernel,
+                   visco_kind, ddt, ddt_series, floating, shift, periodic):
+    """Everything the fluid pass computes for fluid or floating particle ``a``: its fluid-block
+    sums (``ff``), then its boundary sums (``fb``), combined as DualSPHysics groups them
+    (``ace = ff + fb``, ``rhodot = (ff + fb) + (Dff + Dfb)``, DDT off when a DBC neighbour
+    cancels it, shifting off (``inf``) when a neighbour cancels it).
+
+    Returns ``(ace.x, ace.y, ace.z, rhodot, viscdt, gradvel (6), shiftacc (4))``; ace.y is 0 in
+    2-D, gradvel is set with Laminar+SPS only and shiftacc with shifting only (else zeros).
+    Called from Python with the options as ordinary arguments it computes one particle of any
+    variant (the tests do that: one compilation for every option).
+    """
+    px, py, pz, vx, vy, vz, rho, press, mass, ptype, tau = pk
+    zero = np.float32(0.0)
+    izero = np.int32(0)
+    # A floating particle never gets density diffusion nor shifting.
+    own = np.int32(1) if (floating and ptype[a] == TYPE_FLOATING) else izero
+    ff = (zero, zero, zero, zero, zero, izero, own, zero, zero, zero, zero, own,
+          zero, zero, zero, zero, zero, zero)
+    if visco_kind == VISCO_LAMINARSPS:
+        taua = (tau[a, 0], tau[a, 1], tau[a, 2], tau[a, 3], tau[a, 4], tau[a, 5])
+    else:
+        taua = (zero, zero, zero, zero, zero, zero)
+    ff = neighbour_sums(beginf, cella, shifts, mapmin, scell, ncx, ncy, ncz, px[a], py[a], pz[a], vx[a],
+                        vy[a], vz[a], rho[a], press[a], pk, cte, ff, taua, dim3, kernel, visco_kind, ddt,
+                        ddt_series, floating, shift, periodic, False, False)
+    fb = (zero, zero, zero, zero, zero, izero, ff[6], zero, zero, zero, zero, ff[11],
+          ff[12], ff[13], ff[14], ff[15], ff[16], ff[17])
+    fb = neighbour_sums(beginb, cella, shifts, mapmin, scell, ncx, ncy, ncz, px[a], py[a], pz[a], vx[a],
+                        vy[a], vz[a], rho[a], press[a], pk, cte, fb, taua, dim3, kernel, visco_kind, ddt,
+                        ddt_series, floating, shift, periodic, True, False)
+    arp = ff[3] + fb[3]
+    if ddt != 0 and fb[6] == 0:
+        arp += ff[4] + fb[4]
+    sps = visco_kind == VISCO_LAMINARSPS
+    none6 = (zero, zero, zero, zero, zero, zero)
+    gradvel = (fb[12], fb[13], fb[14], fb[15], fb[16], fb[17]) if sps else none6
+    if shift != 0 and fb[11] != 0:
+        shiftacc = (np.float32(np.inf), zero, zero, zero)
+    elif shift != 0:
+        shiftacc = (ff[7] + fb[7], ff[8] + fb[8], ff[9] + fb[9], ff[10] + fb[10])
+    else:
+        shiftacc = (zero, zero, zero, zero)
+    return (ff[0] + fb[0], (ff[1] + fb[1]) if dim3 else zero, ff[2] + fb[2], arp, bits_f32(max(ff[5], fb[5])),
+            gradvel, shiftacc)
+
+
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+def bound_particle(a, pk, cella, beginf, ncx, ncy, ncz, cte, shifts, mapmin, scell, dim3, kernel, visco_kind,
+                   ddt, ddt_series, floating, shift, periodic):
+    """``(rhodot, viscdt)`` of boundary particle ``a`` from its fluid-block neighbours (DBC, §2.8);
+    callable from Python as :func:`fluid_particle`."""
+    px, py, pz, vx, vy, vz, rho, press, mass, ptype, tau = pk
+    zero = np.float32(0.0)
+    izero = np.int32(0)
+    acc = (zero, zero, zero, zero, zero, izero, izero, zero, zero, zero, zero, izero,
+           zero, zero, zero, zero, zero, zero)
+    acc = neighbour_sums(beginf, cella, shifts, mapmin, scell, ncx, ncy, ncz, px[a], py[a], pz[a], vx[a],
+                         vy[a], vz[a], rho[a], zero, pk, cte, acc, (zero, zero, zero, zero, zero, zero), dim3,
+                         kernel, visco_kind, ddt, ddt_series, floating, shift, periodic, False, True)
+    return acc[3], bits_f32(acc[5])
+
+
 def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift, periodic, ddt_series):
     @njit(cache=True, parallel=True, error_model="numpy", fastmath=FASTMATH)
     def fluid_pass(npb, npt, pk, cell, beginb, beginf, ncx, ncy, ncz, cte, ace, ar, viscdt, shiftacc,
                    gradvel, shifts, mapmin, scell):
-        px, py, pz, vx, vy, vz, rho, press, mass, ptype, tau = pk
-        zero = np.float32(0.0)
-        izero = np.int32(0)
-        nshift = shifts.shape[0] if periodic else 1
         for a in prange(npb, npt):
-            pax = px[a]
-            pay = py[a]
-            paz = pz[a]
-            vax = vx[a]
-            vay = vy[a]
-            vaz = vz[a]
-            rhoa = rho[a]
-            pra = press[a]
-            rng = cell_ranges(cell[a, 0], cell[a, 1], cell[a, 2], ncx, ncy, ncz, dim3)
-            # A floating particle never gets density diffusion nor shifting.
-            own = np.int32(1) if (floating and ptype[a] == TYPE_FLOATING) else izero
-            ff = (zero, zero, zero, zero, zero, izero, own, zero, zero, zero, zero, own,
-                  zero, zero, zero, zero, zero, zero)
+            r = fluid_particle(a, pk, cell[a], beginb, beginf, ncx, ncy, ncz, cte, shifts, mapmin, scell,
+                               dim3, kernel, visco_kind, ddt, ddt_series, floating, shift, periodic)
+            ace[a, 0] = r[0]
+            ace[a, 1] = r[1]
+            ace[a, 2] = r[2]
+            ar[a] = r[3]
+            viscdt[a] = r[4]
             if visco_kind == VISCO_LAMINARSPS:
-                taua = (tau[a, 0], tau[a, 1], tau[a, 2], tau[a, 3], tau[a, 4], tau[a, 5])
-            else:
-                taua = (zero, zero, zero, zero, zero, zero)
-            ff = fluid_cells(beginf, rng, ncx, ncy, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte,
-                             ff, taua, dim3, kernel, visco_kind, ddt, ddt_series, floating, shift, False)
-            if periodic:   # compiled out otherwise (a constant of the closure)
-                for k in range(1, nshift):
-                    qx, qy, qz = pax - shifts[k, 0], pay - shifts[k, 1], paz - shifts[k, 2]
-                    near = near_cells(qx, qy, qz, mapmin, scell, ncx, ncy, ncz, dim3)
-                    ff = fluid_cells(beginf, near, ncx, ncy, qx, qy, qz, vax, vay, vaz, rhoa, pra, pk, cte,
-                                     ff, taua, dim3, kernel, visco_kind, ddt, ddt_series, floating, shift,
-                                     False)
-            fb = (zero, zero, zero, zero, zero, izero, ff[6], zero, zero, zero, zero, ff[11],
-                  ff[12], ff[13], ff[14], ff[15], ff[16], ff[17])
-            fb = fluid_cells(beginb, rng, ncx, ncy, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, fb,
-                             taua, dim3, kernel, visco_kind, ddt, ddt_series, floating, shift, True)
-            if periodic:   # compiled out otherwise (a constant of the closure)
-                for k in range(1, nshift):
-                    qx, qy, qz = pax - shifts[k, 0], pay - shifts[k, 1], paz - shifts[k, 2]
-                    near = near_cells(qx, qy, qz, mapmin, scell, ncx, ncy, ncz, dim3)
-                    fb = fluid_cells(beginb, near, ncx, ncy, qx, qy, qz, vax, vay, vaz, rhoa, pra, pk, cte,
-                                     fb, taua, dim3, kernel, visco_kind, ddt, ddt_series, floating, shift,
-                                     True)
-            ace[a, 0] = ff[0] + fb[0]
-            ace[a, 1] = (ff[1] + fb[1]) if dim3 else zero
-            ace[a, 2] = ff[2] + fb[2]
-            arp = ff[3] + fb[3]
-            if ddt != 0 and fb[6] == 0:
-                arp += ff[4] + fb[4]
-            ar[a] = arp
-            viscdt[a] = bits_f32(max(ff[5], fb[5]))
-            if visco_kind == VISCO_LAMINARSPS:
-                gradvel[a, 0] = fb[12]
-                gradvel[a, 1] = fb[13]
-                gradvel[a, 2] = fb[14]
-                gradvel[a, 3] = fb[15]
-                gradvel[a, 4] = fb[16]
-                gradvel[a, 5] = fb[17]
+                for k in range(6):
+                    gradvel[a, k] = r[5][k]
             if shift != 0:
-                if fb[11] != 0:
-                    shiftacc[a, 0] = np.inf
-                else:
-                    shiftacc[a, 0] = ff[7] + fb[7]
-                    shiftacc[a, 1] = ff[8] + fb[8]
-                    shiftacc[a, 2] = ff[9] + fb[9]
-                    shiftacc[a, 3] = ff[10] + fb[10]
+                for k in range(4):
+                    shiftacc[a, k] = r[6][k]
 
     @njit(cache=True, parallel=True, error_model="numpy", fastmath=FASTMATH)
     def bound_pass(npb, pk, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt, shifts, mapmin, scell):
-        px, py, pz, vx, vy, vz, rho, press, mass, ptype, tau = pk
-        nshift = shifts.shape[0] if periodic else 1
         for a in prange(npb):
-            pax = px[a]
-            pay = py[a]
-            paz = pz[a]
-            rng = cell_ranges(cell[a, 0], cell[a, 1], cell[a, 2], ncx, ncy, ncz, dim3)
-            arp, visc = bound_cells(beginf, rng, ncx, ncy, pax, pay, paz, vx[a], vy[a], vz[a], rho[a], pk,
-                                    cte, np.float32(0.0), np.int32(0), dim3, kernel, floating)
-            if periodic:   # compiled out otherwise (a constant of the closure)
-                for k in range(1, nshift):
-                    qx, qy, qz = pax - shifts[k, 0], pay - shifts[k, 1], paz - shifts[k, 2]
-                    near = near_cells(qx, qy, qz, mapmin, scell, ncx, ncy, ncz, dim3)
-                    arp, visc = bound_cells(beginf, near, ncx, ncy, qx, qy, qz, vx[a], vy[a], vz[a], rho[a],
-                                            pk, cte, arp, visc, dim3, kernel, floating)
-            ar[a] = arp
-            viscdt[a] = bits_f32(visc)
+            ar[a], viscdt[a] = bound_particle(a, pk, cell[a], beginf, ncx, ncy, ncz, cte, shifts, mapmin,
+                                              scell, dim3, kernel, visco_kind, ddt, ddt_series, floating,
+                                              shift, periodic)
 
-    if periodic:
-        return fluid_pass, bound_pass
-
-    # Without periodicity: the ordinary signature; the image loops above are compiled out.
-    @njit(cache=True, error_model="numpy")
-    def fluid_plain(npb, npt, pk, cell, beginb, beginf, ncx, ncy, ncz, cte, ace, ar, viscdt, shiftacc,
-                    gradvel):
-        fluid_pass(npb, npt, pk, cell, beginb, beginf, ncx, ncy, ncz, cte, ace, ar, viscdt, shiftacc, gradvel,
-                   np.zeros((1, 3)), np.zeros(3), 1.0)
-
-    @njit(cache=True, error_model="numpy")
-    def bound_plain(npb, pk, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt):
-        bound_pass(npb, pk, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt, np.zeros((1, 3)), np.zeros(3), 1.0)
-
-    return fluid_plain, bound_plain
+    return fluid_pass, bound_pass
 
 
 def interact_state(passes, pk, st, npb: int, npt: int, grid, cte: np.ndarray, sps: bool = False,
-                   extra: tuple = ()) -> None:
+                   images: tuple = NO_IMAGES) -> None:
     """One force computation on a :class:`solver.state.ParticleState`: pack ``st`` into ``pk``
     (:func:`pack_pairdata`), then the fluid and the bound pass of ``passes`` (:func:`make_passes`)
-    with the cells of ``grid``; ``extra`` = (shifts, mapmin, scell) for the periodic variant."""
+    with the cells of ``grid``; ``images`` = (shifts, mapmin, scell) for the periodic variant."""
     fluid_pass, bound_pass = passes
     pack_pairdata(npt, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, st.tau, sps, pk)
     fluid_pass(npb, npt, pk, st.cell, grid.beginb, grid.beginf, grid.ncx, grid.ncy, grid.ncz, cte, st.ace,
-               st.ar, st.viscdt, st.shiftacc, st.gradvel, *extra)
-    bound_pass(npb, pk, st.cell, grid.beginf, grid.ncx, grid.ncy, grid.ncz, cte, st.ar, st.viscdt, *extra)
+               st.ar, st.viscdt, st.shiftacc, st.gradvel, *images)
+    bound_pass(npb, pk, st.cell, grid.beginf, grid.ncx, grid.ncy, grid.ncz, cte, st.ar, st.viscdt, *images)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

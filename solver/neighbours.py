@@ -15,6 +15,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from dsph.cells import CellGrid
+
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def compute_cells(pos: np.ndarray, n: int, mapmin: np.ndarray, scell: float, ncx: int, ncy: int,
@@ -123,28 +125,30 @@ def sort_cells_by_x(perm: np.ndarray, begin: np.ndarray, pos: np.ndarray) -> Non
             perm[j + 1] = q
 
 
-class CellGrid:
-    """The map grid of cells of size Scell over the simulation domain.
+class CellDivision:
+    """The particles of a run divided over the map grid (:class:`dsph.cells.CellGrid`, cells of
+    Scell = 2h from MapRealPosMin; one cell in y in 2-D): the begin tables of the boundary and the
+    fluid block after each :meth:`divide`.
 
     Parameters
     ----------
-    mapmin, mapmax : (3,) float64 corners of the simulation domain (MapRealPosMin/Max).
-    scell : cell size (2h).
-    dim3 : 3-D case; in 2-D there is a single cell in y whatever the domain's y size.
+    grid : the map grid, e.g. ``CellGrid.from_domain(mapmin, mapmax, scell, dim)``.
     """
 
-    def __init__(self, mapmin: np.ndarray, mapmax: np.ndarray, scell: float, dim3: bool):
-        self.mapmin = np.asarray(mapmin, dtype=np.float64)
-        self.mapmax = np.asarray(mapmax, dtype=np.float64)
-        self.scell = float(scell)
-        size = self.mapmax - self.mapmin
-        self.ncells3 = np.maximum(np.ceil(size / self.scell).astype(np.int64), 1)
-        if not dim3:
-            self.ncells3[1] = 1
-        self.ncx, self.ncy, self.ncz = (int(v) for v in self.ncells3)
-        self.ncells = self.ncx * self.ncy * self.ncz
-        self.beginb = np.zeros(self.ncells + 1, dtype=np.int64)
-        self.beginf = np.zeros(self.ncells + 1, dtype=np.int64)
+    def __init__(self, grid: CellGrid):
+        self.grid = grid
+        # Plain copies of the grid's numbers, in the form the kernels take them.
+        self.mapmin = grid.origin
+        self.scell = grid.size
+        self.ncx, self.ncy, self.ncz = (int(v) for v in grid.ncells)
+        self.ncell = grid.ncell
+        self.beginb = np.zeros(self.ncell + 1, dtype=np.int64)
+        self.beginf = np.zeros(self.ncell + 1, dtype=np.int64)
+
+    @classmethod
+    def of_domain(cls, mapmin: np.ndarray, mapmax: np.ndarray, scell: float, dim3: bool) -> "CellDivision":
+        """The division over the grid of cells of size ``scell`` covering ``mapmin``..``mapmax``."""
+        return cls(CellGrid.from_domain(mapmin, mapmax, scell, 3 if dim3 else 2))
 
     def divide(self, npb: int, npt: int, pos: np.ndarray, outcode: np.ndarray, cell: np.ndarray,
                perm: np.ndarray) -> int:

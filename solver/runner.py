@@ -348,7 +348,7 @@ class Recorder:
     def _part_stats(self, nct: int) -> dict:
         """The PART's statistics as Part_NNNN.bi4 and PartInfo store them (key order kept)."""
         sim, st, clock = self.sim, self.sim.state, self.clock
-        npbin = int(sim.grid.beginb[sim.grid.ncells])
+        npbin = int(sim.grid.beginb[sim.grid.ncell])
         stats = {"NpTotal": self.case.np}
         if sim.symplectic:
             stats["SymplecticDtPre"] = sim.dtpre
@@ -356,7 +356,7 @@ class Recorder:
         tprev = self.rows[-1]["time"] if self.rows else 0.0
         dtmin, dtmax = clock.dt_range()
         stats.update(dtmean=(sim.time - tprev) / nsteps if nsteps else 0.0, dtmin=dtmin, dtmax=dtmax,
-                     timesim=0.0, nct=nct, nctsize=sim.grid.ncells, npsim=st.np, npsize=len(st.idp),
+                     timesim=0.0, nct=nct, nctsize=sim.grid.ncell, npsim=st.np, npsize=len(st.idp),
                      npnormal=st.np, npsave=st.np, npnew=0, noutpos=sim.nout[1], noutrho=sim.nout[2],
                      noutmov=sim.nout[3], npbin=npbin, npbout=sim.npb - npbin, npf=st.np - sim.npb,
                      npbper=0, npfper=0, cpualloc=0)
@@ -383,7 +383,7 @@ class Recorder:
                     npsim=st.np, npout=nout_part, nct=nct, simrun=now - clock.sim_start, npb=sim.npb,
                     npf=st.np - sim.npb, noutpos=dnout[1], noutrho=dnout[2], noutmov=dnout[3],
                     dtmin=stats["dtmin"], dtmax=stats["dtmax"], mem=mem, npalloc=len(st.idp),
-                    nctalloc=sim.grid.ncells)
+                    nctalloc=sim.grid.ncell)
 
     def _log_first_part(self, cp: int) -> None:
         """Run.out after the first PART: how many particles it stored, the PART table's head."""
@@ -541,7 +541,7 @@ def _configuration_lines(opts: RunOptions, paths: RunPaths, loaded: LoadedCase, 
             f"CaseNmoving={case.nmoving:,}", f"CaseNfloat={case.nfloat:,}", f"CaseNfluid={case.nfluid:,}",
             f'PeriodicActive="{cfg.periodic.label if cfg.periodic is not None else "None"}"',
             *cfg.derived_lines(), 'CellMode="Full"',
-            f"MapCells=({sim.grid.ncx},{sim.grid.ncy},{sim.grid.ncz})  ({sim.grid.ncells:,} cells)",
+            f"MapCells=({sim.grid.ncx},{sim.grid.ncy},{sim.grid.ncz})  ({sim.grid.ncell:,} cells)",
             f'RunMode="pydsph numba - OpenMP-like prange (Threads:{numba.get_num_threads()})"', "",
             *_summary_lines(case), "", *_floating_lines(sim.floatings, cfg.dim3, cfg.dp)]
 

@@ -18,9 +18,9 @@ from solver import integrators as integ
 from solver.config import RunConfig
 from solver.eos import compute_pressure
 from solver.density_diffusion import series_is_exact
-from solver.interaction import (C_DDTGZ, C_RHO0, compute_sps_tau, interact_state, make_passes, new_pairdata,
-                                pack_constants)
-from solver.neighbours import CellGrid, cell_domain
+from solver.interaction import (C_DDTGZ, C_RHO0, NO_IMAGES, compute_sps_tau, interact_state, make_passes,
+                                new_pairdata, pack_constants)
+from solver.neighbours import CellDivision, cell_domain
 from solver.periodic import wrap_positions
 from solver.shifting import compute_shift
 from solver.state import ParticleState
@@ -120,7 +120,7 @@ class Simulation:
             st.rho_m1[:] = st.rho
         self.state = st
         self.pairdata = new_pairdata(n)
-        self.grid = CellGrid(cfg.mapmin, cfg.mapmax, cfg.scell, cfg.dim3)
+        self.grid = CellDivision.of_domain(cfg.mapmin, cfg.mapmax, cfg.scell, cfg.dim3)
         self.cte = pack_constants(h=cfg.h, kernel=self.kernel, dim3=self.dim3, cs0=cfg.cs0,
                                   visco=float(p["Visco"]), visco_bound_factor=float(p["ViscoBoundFactor"]),
                                   ddt_value=float(p["DensityDTvalue"]), gz=float(cfg.gravity[2]), b=cfg.b,
@@ -168,7 +168,7 @@ class Simulation:
         """Compile (or load) the update kernels by calling them on an empty particle range."""
         st, cfg, g = self.state, self.cfg, self.cfg.gravity
         if self.periodic is not None:
-            wrap_positions(0, 0, st.pos, st.outcode, self.grid.mapmin, self.grid.mapmax - self.grid.mapmin,
+            wrap_positions(0, 0, st.pos, st.outcode, cfg.mapmin, cfg.mapmax - cfg.mapmin,
                            self.periodic.axes, self.periodic.shift_axes)
         if self.shifting:
             compute_shift(0, 0, st.shiftacc, st.vel, 0.0, 0.0, 0.0, 2.0, 0.0, st.shift)
@@ -222,8 +222,8 @@ class Simulation:
                          st.press)
         velmax = max_norm(st.vel, 0 if self.dt_all else npb, npt)
         g = self.grid
-        per = () if self.periodic is None else (self.periodic.shifts, g.mapmin, g.scell)
-        interact_state(self.passes, self.pairdata, st, npb, npt, g, cte, self.visco_kind == 2, per)
+        images = NO_IMAGES if self.periodic is None else (self.periodic.shifts, g.mapmin, g.scell)
+        interact_state(self.passes, self.pairdata, st, npb, npt, g, cte, self.visco_kind == 2, images)
         if self.visco_kind == 2:
             compute_sps_tau(npb, npt, st.gradvel, st.rho, st.ptype, self.sps_smag, self.sps_blin, st.tau)
         acemax = max_norm(st.ace, npb, npt)
@@ -334,8 +334,8 @@ class Simulation:
         """Bring fluid positions that left through a periodic side back in (§6, UpdatePos)."""
         if self.periodic is None:
             return
-        st, g = self.state, self.grid
-        wrap_positions(self.npb, st.np, st.pos, st.outcode, g.mapmin, g.mapmax - g.mapmin,
+        st, cfg = self.state, self.cfg
+        wrap_positions(self.npb, st.np, st.pos, st.outcode, cfg.mapmin, cfg.mapmax - cfg.mapmin,
                        self.periodic.axes, self.periodic.shift_axes)
 
     def run_shifting(self, dt: float) -> None:

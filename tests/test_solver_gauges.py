@@ -7,7 +7,7 @@ from dsph.files import read_case_bi4
 from dsph.kernels import KernelConstants
 from solver.config import RunConfig
 from solver.gauges import boundary_force
-from solver.interaction import C_ETA2, C_VISCOB
+from solver.interaction import C_ETA2, C_VISCOB, NO_IMAGES
 from solver.motion import MotionSystem
 from solver.simulation import Simulation
 
@@ -29,7 +29,7 @@ def test_force_gauge_is_minus_the_force_on_the_fluid():
     empty = np.zeros_like(g.beginb)  # no boundary cells: fluid-fluid contributions only
     fluid_pass, _ = sim.passes
     fluid_pass(npb, n, sim.pairdata, st.cell, empty, g.beginf, g.ncx, g.ncy, g.ncz, sim.cte, st.ace, st.ar,
-               st.viscdt, st.shiftacc, st.gradvel)   # sim.pairdata: packed by sim.interact()
+               st.viscdt, st.shiftacc, st.gradvel, *NO_IMAGES)   # sim.pairdata: packed by sim.interact()
     on_fluid = cfg.massfluid * (ace_all - st.ace[npb:n]).sum(axis=0)
     sel = np.arange(npb)
     out = np.zeros((npb, 3), np.float32)

@@ -10,11 +10,9 @@ import numpy as np
 import pytest
 
 from dsph.errors import DsphError
-from solver.eos import compute_pressure
-from solver.interaction import interact_state, make_passes, new_pairdata, pack_constants
-from solver.neighbours import CellGrid
+from particle_sets import constants, in_input_order, interact, particle_state, tait_pressure
+from solver.interaction import NO_IMAGES
 from solver.periodic import Periodicity, wrap_positions
-from solver.state import ParticleState
 
 DP = 0.02
 H = DP * np.sqrt(2.0)
@@ -23,29 +21,13 @@ MF = RHO0 * DP * DP
 
 
 def run_passes(pos, vel, rho, ptype, mapmin, mapmax, periodic=None, visco_kind=1, ddt=2):
-    """Both passes on the set (boundaries first in the arrays); results in input order."""
-    pos = np.asarray(pos, float)
-    n = len(pos)
-    order = np.argsort(np.asarray(ptype) == 3, kind="stable")
-    npb = int(np.sum(np.asarray(ptype) < 2))
-    st = ParticleState(n, npb, symplectic=True)
-    st.pos[:] = pos[order]
-    st.vel[:] = np.asarray(vel, np.float32)[order]
-    st.rho[:] = np.asarray(rho, np.float32)[order]
-    st.ptype[:] = np.asarray(ptype)[order]
-    st.mass[:] = MF
-    st.idp[:] = order
-    grid = CellGrid(mapmin, mapmax, np.float32(2 * H), dim3=False)
-    grid.divide(npb, n, st.pos, st.outcode, st.cell, st.perm)
-    st.reorder(st.perm, n)
-    cte = pack_constants(h=H, kernel=2, dim3=False, cs0=CS0, visco=0.05, visco_bound_factor=1.0,
-                         ddt_value=0.1, gz=-9.81, b=B, rho0=RHO0, gamma=GAMMA, massfluid=MF, massbound=MF)
-    compute_pressure(st.rho, n, np.float32(RHO0), np.float32(B), np.float32(GAMMA), st.press)
-    extra = () if periodic is None else (periodic.shifts, grid.mapmin, grid.scell)
-    passes = make_passes(False, 2, visco_kind, ddt, False, 0, periodic is not None)
-    interact_state(passes, new_pairdata(n), st, npb, n, grid, cte, extra=extra)
-    back = np.argsort(st.idp)
-    return st.ace[back].astype(float), st.ar[back].astype(float)
+    """One interaction of the set (the passes' per-particle sums); results in input order."""
+    st, npb, grid = particle_state(pos, vel, rho, ptype, MF, mapmin, mapmax, np.float32(2 * H))
+    cte = constants(h=H, cs0=CS0, visco=0.05, b=B, rho0=RHO0, gamma=GAMMA, massfluid=MF, massbound=MF)
+    tait_pressure(st, RHO0, B, GAMMA)
+    images = NO_IMAGES if periodic is None else (periodic.shifts, grid.mapmin, grid.scell)
+    interact(st, npb, grid, cte, visco_kind=visco_kind, ddt=ddt, images=images)
+    return in_input_order(st, "ace"), in_input_order(st, "ar")
 
 
 def lattice(nx, nz, jitter=0.0, seed=1):

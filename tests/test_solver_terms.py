@@ -1,4 +1,5 @@
-"""One interaction on hand-made 2- and 3-particle sets, term by term (solver-numerics.md §1-2).
+"""One interaction on hand-made 2- and 3-particle sets, term by term (solver-numerics.md §1-2),
+through the passes' per-particle functions (tests/particle_sets.py).
 
 Expected values are the spec formulas evaluated independently in float64 numpy here; the solver
 computes in float32, hence rtol 1e-5, and 5e-5 where the Tait pressure enters (B((rho/rho0)^7-1)
@@ -7,10 +8,8 @@ near rho0 loses about two float32 digits to cancellation).
 import numpy as np
 import pytest
 
+from particle_sets import constants, in_input_order, interact, particle_state, tait_pressure
 from solver.eos import compute_pressure
-from solver.interaction import interact_state, make_passes, new_pairdata, pack_constants
-from solver.neighbours import CellGrid
-from solver.state import ParticleState
 
 H = 0.02 * np.sqrt(2.0)
 RHO0, GAMMA, B, CS0 = 1000.0, 7.0, 1.0e5, np.sqrt(7.0 * 1.0e5 / 1000.0)
@@ -25,35 +24,19 @@ def fac_wendland(r):
 
 def setup(pos, vel, rho, ptype, *, visco_kind=1, visco=0.1, ddt=0, ddt_value=0.1, vbf=1.0, kernel=2,
           dim3=False, shift=0, shiftacc=None, tau=None, gradvel=None):
-    """Particles sorted by the solver's own division, pressures from the EOS, both passes run."""
+    """Particles sorted by the solver's own division, pressures from the EOS, one interaction."""
     pos = np.asarray(pos, float)
-    n = len(pos)
-    order = np.argsort(np.asarray(ptype) == 3, kind="stable")   # boundaries first
-    npb = int(np.sum(np.asarray(ptype) < 2))
-    st = ParticleState(n, npb, symplectic=True)
-    st.pos[:] = pos[order]
-    st.vel[:] = np.asarray(vel, np.float32)[order]
-    st.rho[:] = np.asarray(rho, np.float32)[order]
-    st.ptype[:] = np.asarray(ptype)[order]
-    st.mass[:] = MF
-    st.idp[:] = order
-    if tau is not None:
-        st.tau[:] = np.asarray(tau, np.float32)[order]
-    grid = CellGrid(pos.min(0) - 0.1, pos.max(0) + 0.1, 2 * H, dim3=dim3)
-    grid.divide(npb, n, st.pos, st.outcode, st.cell, st.perm)
-    st.reorder(st.perm, n)
-    cte = pack_constants(h=H, kernel=kernel, dim3=dim3, cs0=CS0, visco=visco, visco_bound_factor=vbf,
-                         ddt_value=ddt_value, gz=-9.81, b=B, rho0=RHO0, gamma=GAMMA, massfluid=MF,
-                         massbound=MF)
-    compute_pressure(st.rho, n, np.float32(RHO0), np.float32(B), np.float32(GAMMA), st.press)
-    passes = make_passes(dim3, kernel, visco_kind, ddt, False, shift)
-    interact_state(passes, new_pairdata(n), st, npb, n, grid, cte, sps=visco_kind == 2)
-    back = np.argsort(st.idp)        # results in input order
+    st, npb, grid = particle_state(pos, vel, rho, ptype, MF, pos.min(0) - 0.1, pos.max(0) + 0.1, 2 * H,
+                                   dim3=dim3, tau=tau)
+    cte = constants(h=H, kernel=kernel, dim3=dim3, cs0=CS0, visco=visco, vbf=vbf, ddt_value=ddt_value, b=B,
+                    rho0=RHO0, gamma=GAMMA, massfluid=MF, massbound=MF)
+    tait_pressure(st, RHO0, B, GAMMA)
+    interact(st, npb, grid, cte, dim3=dim3, kernel=kernel, visco_kind=visco_kind, ddt=ddt, shift=shift)
     if shiftacc is not None:
-        shiftacc[:] = st.shiftacc[back]
+        shiftacc[:] = in_input_order(st, "shiftacc")
     if gradvel is not None:
-        gradvel[:] = st.gradvel[back]
-    return st.ace[back].astype(float), st.ar[back].astype(float), st.viscdt[back].astype(float)
+        gradvel[:] = in_input_order(st, "gradvel")
+    return in_input_order(st, "ace"), in_input_order(st, "ar"), in_input_order(st, "viscdt")
 
 
 def press(rho):

@@ -2,7 +2,8 @@
 
 Three 2-D particles, every pair inside the kernel support 2h: fluid ``a`` at the origin, fluid
 ``b`` and either a fixed boundary particle or a third fluid particle ``c``.  The solver's own
-passes (``solver.interaction.make_passes``) run on them; the expected values are the formulas
+per-particle sums (``solver.interaction.fluid_particle`` / ``bound_particle``, what the passes
+compute for each particle; tests/particle_sets.py) run on them; the expected values are the formulas
 of solver-numerics.md §1.3 (coded Wendland constants), §2.3 (pressure), §2.4 (artificial
 viscosity), §2.6/§2.8 (continuity), §2.7 (DDT 1-3 with its cancellation table) and §2.9
 (viscous dt term), written out here in float64 numpy pair by pair.  The solver works in float32:
@@ -13,9 +14,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from solver.interaction import make_passes, new_pairdata, pack_constants, pack_pairdata
-from solver.neighbours import CellGrid
-from solver.state import ParticleState
+from particle_sets import constants, in_input_order, interact, particle_state
 
 H = 0.02
 RHO0, GAMMA, B = 1000.0, 7.0, 1.0e5
@@ -43,41 +42,16 @@ def tait32(rho) -> np.ndarray:
     return np.float32(B) * ((rho / np.float32(RHO0)) ** np.float32(GAMMA) - np.float32(1))
 
 
-def call_by_name(kernel, values: dict) -> None:
-    """Call a compiled pass with its arguments looked up by parameter name in ``values``, so that
-    work arrays the solver adds to the pass (shifting, SPS, ...) are found in its ParticleState."""
-    code = kernel.py_func.__code__
-    kernel(*[values[name] for name in code.co_varnames[:code.co_argcount]])
-
-
 def run_passes(ptype, rho, vel, *, visco=0.1, vbf=1.0, ddt=0, ddt_value=0.1):
-    """The solver's fluid and bound passes on POS; returns (ace, ar, viscdt) in POS order."""
+    """The solver's per-particle fluid and bound sums on POS; returns (ace, ar, viscdt) in POS order."""
     ptype = np.asarray(ptype, dtype=np.uint8)
-    order = np.argsort(ptype != FIXED, kind="stable")      # boundary block first, as the solver keeps it
-    n = len(POS)
-    npb = int(np.count_nonzero(ptype == FIXED))
-    st = ParticleState(n, npb, True, sps=True)
-    st.pos[:] = POS[order]
-    st.vel[:] = np.asarray(vel, dtype=np.float32)[order]
-    st.rho[:] = np.asarray(rho, dtype=np.float32)[order]
-    st.ptype[:] = ptype[order]
-    st.idp[:] = order
-    grid = CellGrid(np.array([-0.1, -0.01, -0.1]), np.array([0.1, 0.01, 0.1]), 2 * H, False)
-    grid.divide(npb, n, st.pos, st.outcode, st.cell, st.perm)
-    st.reorder(st.perm, n)
+    st, npb, grid = particle_state(POS, vel, rho, ptype, np.where(ptype == FLUID, MF, MB),
+                                   [-0.1, -0.01, -0.1], [0.1, 0.01, 0.1], 2 * H)
     st.press[:] = tait32(st.rho)
-    st.mass[:] = np.where(st.ptype == FLUID, MF, MB)
-    cte = pack_constants(h=H, kernel=2, dim3=False, cs0=CS0, visco=visco, visco_bound_factor=vbf,
-                         ddt_value=ddt_value, gz=GZ, b=B, rho0=RHO0, gamma=GAMMA, massfluid=MF, massbound=MB)
-    values = {name: getattr(st, name) for name in vars(st)}
-    pk = new_pairdata(n)
-    pack_pairdata(n, st.pos, st.vel, st.rho, st.press, st.ptype, st.mass, st.tau, False, pk)
-    values.update(pk=pk, npb=npb, npt=n, beginb=grid.beginb, beginf=grid.beginf, ncx=grid.ncx, ncy=grid.ncy,
-                  ncz=grid.ncz, cte=cte)
-    for kernel in make_passes(False, 2, 1, ddt, False):
-        call_by_name(kernel, values)
-    back = np.argsort(st.idp)
-    return st.ace[back].astype(float), st.ar[back].astype(float), st.viscdt[back].astype(float)
+    cte = constants(h=H, cs0=CS0, visco=visco, vbf=vbf, ddt_value=ddt_value, gz=GZ, b=B, rho0=RHO0,
+                    gamma=GAMMA, massfluid=MF, massbound=MB)
+    interact(st, npb, grid, cte, ddt=ddt)
+    return in_input_order(st, "ace"), in_input_order(st, "ar"), in_input_order(st, "viscdt")
 
 
 def pairs(i: int, ptype):
