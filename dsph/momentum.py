@@ -1,7 +1,7 @@
 r"""The momentum equation of one particle pair, once for every user.
 
 Used by the solver's interaction passes (:mod:`solver.interaction`), its in-run force gauge
-(:mod:`solver.gauges`) and the post tools' force and acceleration (:mod:`dsph.interaction`:
+(:mod:`solver.gauges`) and the post tools' force and acceleration (:mod:`dsph.toolinteraction`:
 ComputeForces, PartVTK's ``ace``). solver-numerics.md §2.3-2.5:
 
 .. math::
@@ -12,7 +12,7 @@ ComputeForces, PartVTK's ``ace``). solver-numerics.md §2.3-2.5:
 Wendland), :math:`\Pi_{ab}` Monaghan's artificial viscosity (:func:`artificial_coef`) and the laminar
 term of Lo & Shao (:func:`laminar_coef`). Where the users differ, the difference is a parameter:
 ``hmu``, the length in :math:`\mu_{ab}`, is h in the solver and 2h in the post tools (only 2h
-reproduces the real ComputeForces 5.4 results of the fixtures, :mod:`dsph.interaction`).
+reproduces the real ComputeForces 5.4 results of the fixtures, :mod:`dsph.toolinteraction`).
 
 All arguments and results are float32 as in DualSPHysics; the functions inline into the pair
 loops.

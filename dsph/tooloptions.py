@@ -12,7 +12,7 @@ drift apart. The options several tools share are written here, once:
   ``cfg.filter``): ``-onlytype:``, ``-onlymk:``, ``-onlyid:``, ``-onlypos:``, ``-onlyvel:``;
 * ``-vars:`` (:func:`vars_row`, over the tool's own variable names);
 * kernel sums (:func:`kernel_sum_rows`): ``-kclimit:``, ``-kcdummy:``, ``-kcusedummy:``;
-* the particle interaction (:func:`interaction_rows`, :class:`dsph.interaction.InteractionOptions`
+* the particle interaction (:func:`interaction_rows`, :class:`dsph.toolinteraction.InteractionOptions`
   at ``cfg.interaction``): ``-viscoauto``, ``-viscoart:``, ``-viscolam:``, ``-gravity:``,
   ``-distinter_2h:``, ``-distinter:``;
 * every tool's (:func:`common_rows`, :class:`dsph.toolargs.CommonOptions` at ``cfg.common``):
@@ -381,8 +381,9 @@ for _spec in _INTERACTION.values():
 
 def interaction_rows(*names: str, get: Target = lambda cfg, opt: cfg.interaction,
                      group: str = "Particle interaction", **changes: dict) -> list[ToolOption]:
-    """Rows of the interaction options: those of :data:`dsph.interaction.INTERACTION_OPTIONS`, which
-    :meth:`dsph.interaction.InteractionOptions.parse` takes (tests/test_tools_cli.py checks the two agree)."""
+    """Rows of the interaction options: those of :data:`dsph.toolinteraction.INTERACTION_OPTIONS`,
+    which :meth:`dsph.toolinteraction.InteractionOptions.parse` takes (tests/test_tools_cli.py checks
+    the two agree)."""
     return _rows(_INTERACTION, names, get, changes, group)
 
 

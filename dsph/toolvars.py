@@ -3,7 +3,7 @@
 Spec §4.3 and §6. Output columns follow a fixed order whatever the order in ``-vars``
 (seen in the real files): Pos, Idp, Vel, Rhop, Mass, Press, Type, Mk. ``Vol`` is not in any
 fixture; it is placed after Mass. ``Ace`` and ``Vor`` (no fixture either) follow ``Press``; they
-come from the particle interaction (:mod:`dsph.interaction`). ``Press`` and ``Mass`` are derived
+come from the particle interaction (:mod:`dsph.toolinteraction`). ``Press`` and ``Mass`` are derived
 from the Part file constants; ``Type`` and ``Mk`` from the Idp ranges of the Mk blocks (spec §2.8).
 """
 from __future__ import annotations
@@ -51,7 +51,7 @@ VARIABLES: dict[str, Variable] = {v.key: v for v in [
     Variable("mk", "Mk", "", "u2", 1, "unsigned_short"),
 ]}
 DEFAULT_VARS = ["idp", "vel", "rhop", "press", "type"]
-#: Variables computed from the particle interaction (dsph.interaction), given to particle_columns.
+#: Variables computed from the particle interaction (dsph.toolinteraction), given to particle_columns.
 INTERACTION_VARS = ("ace", "vor")
 # -vars names DualSPHysics knows that pydsph's PartVTK does not compute.
 _NOT_SUPPORTED = {"energy", "enkin", "enpot", "enint", "entot", "zone"}
@@ -91,7 +91,7 @@ def particle_columns(part, ptype: np.ndarray, mk: np.ndarray | None, keep: np.nd
     keep : boolean selection.
     keys : variable keys of :data:`VARIABLES`, in output order.
     interaction : the (n_keep, 3) arrays of the :data:`INTERACTION_VARS` asked in ``keys``
-        (computed by the caller, see :func:`dsph.interaction.acceleration_vorticity`).
+        (computed by the caller, see :func:`dsph.toolinteraction.acceleration_vorticity`).
     """
     out: dict[str, np.ndarray] = {}
     vel = np.asarray(part.vel, dtype=np.float32)[keep]

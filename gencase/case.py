@@ -13,7 +13,7 @@ import numpy as np
 from lxml import etree
 
 from dsph.casexml import FloatingData
-from gencase import constants as ctes
+from gencase import constantsdef as ctes
 from gencase.draw import Program
 from gencase.evars import apply_evars
 from gencase.expr import Variables

@@ -12,7 +12,7 @@ import numpy as np
 
 from dsph.casexml import ParticleBlock
 from dsph.constants import BLOCK_KINDS
-from gencase.constants import ConstantsDef
+from gencase.constantsdef import ConstantsDef
 from gencase.lattice import Lattice
 
 KINDS = BLOCK_KINDS  # the block order: fixed, moving, floating, fluid

@@ -33,7 +33,7 @@ from measuretool.elevation import HVARS, HvarsCsv
 from measuretool.csvout import MeasureCsv
 from measuretool.interpolate import kernel_sums, shepard
 from measuretool.points import PointSet, parse_points_def, read_points_file, read_points_pos
-from dsph.interaction import InteractionOptions, interaction_kernel
+from dsph.toolinteraction import InteractionOptions, interaction_kernel
 from measuretool.track import Tracker
 
 PROG = "measuretool"

@@ -43,7 +43,7 @@ from dsph.toolargs import CommonOptions, Option, tool_main
 from dsph.tooloptions import (ToolOption, common_rows, filter_rows, input_rows, interaction_rows,
                               set_number, set_path, table)
 from dsph.tooldata import DataSource
-from dsph.interaction import InteractionOptions, case_physics, interaction_kernel
+from dsph.toolinteraction import InteractionOptions, case_physics, interaction_kernel
 from dsph.toolselect import ParticleFilter
 from dsph.toolvars import particle_mass
 from measuretool.csvout import force_header, force_row

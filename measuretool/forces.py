@@ -21,14 +21,14 @@ float32 as in DualSPHysics; the loop runs in parallel over the targets, each sum
 neighbours in cell order, and the final sum over targets is sequential: results do not depend on
 the thread count.
 
-The pair loop is :func:`dsph.interaction.interact` (shared with PartVTK's ``-vars:+ace,+vor``).
+The pair loop is :func:`dsph.toolinteraction.interact` (shared with PartVTK's ``-vars:+ace,+vor``).
 """
 from __future__ import annotations
 
 import numpy as np
 
 from dsph.cells import CellList
-from dsph.interaction import VISCO_ARTIFICIAL, VISCO_LAMINAR, ForceModel, interact
+from dsph.toolinteraction import VISCO_ARTIFICIAL, VISCO_LAMINAR, ForceModel, interact
 from dsph.kernels import KernelConstants
 
 __all__ = ["VISCO_ARTIFICIAL", "VISCO_LAMINAR", "ForceModel", "boundary_acceleration", "total_force"]

@@ -5,7 +5,7 @@ Options (global, anywhere on the command line): ``-viscoart:v[:vbf]``, ``-viscol
 ``-filexml`` case), ``-gravity:x:y:z`` (default: Part_Head.ibi4, else the case XML, else
 (0, 0, -9.81)), ``-distinter_2h:<f>`` (support f x 2h), ``-distinter:<d>`` (support d).
 The kernel is the case's ``Kernel`` parameter when ``-filexml`` is given, else Wendland (the Part
-files do not store it). The computation itself is :func:`dsph.interaction.acceleration_vorticity`.
+files do not store it). The computation itself is :func:`dsph.toolinteraction.acceleration_vorticity`.
 """
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ import numpy as np
 
 from dsph.eos import tait_pressure
 from dsph.files import PartData
-from dsph.interaction import (ForceModel, InteractionOptions, acceleration_vorticity, case_physics,
+from dsph.toolinteraction import (ForceModel, InteractionOptions, acceleration_vorticity, case_physics,
                               interaction_kernel)
 from dsph.kernels import KernelConstants
 from dsph.tooldata import DataSource

@@ -21,7 +21,7 @@ import numpy as np
 from dsph import vtkio
 from dsph.errors import DsphError, cli_entry
 from dsph.files import PartData, read_part
-from dsph.interaction import InteractionOptions
+from dsph.toolinteraction import InteractionOptions
 from dsph.toolargs import CommonOptions, Option, OptionReader, tool_main
 from dsph.tooloptions import (ToolOption, common_rows, filter_rows, input_rows, interaction_rows, set_flag,
                               table, vars_row)

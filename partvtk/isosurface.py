@@ -105,7 +105,7 @@ from dsph.constants import TYPE_CODE
 from dsph.eos import tait_pressure
 from dsph.errors import DsphError, cli_entry
 from dsph.files import PartData, read_case_bi4, read_part
-from dsph.interaction import InteractionOptions, interaction_kernel
+from dsph.toolinteraction import InteractionOptions, interaction_kernel
 from dsph.kernels import KernelConstants, wendland_wab
 from dsph.toolargs import CommonOptions, Option, tool_main
 from dsph.tooloptions import (ToolOption, common_rows, filter_rows, input_rows, interaction_rows,

@@ -38,7 +38,7 @@ from dsph.errors import DsphError
 from dsph.constants import TYPE_FLUID
 from dsph.kernels import KERNEL_R2_MIN, KERNEL_WENDLAND, KernelConstants, wendland_fac, wendland_wab
 from dsph.momentum import momentum_coefs
-from solver.eos import compute_pressure
+from dsph.eos import compute_pressure
 from solver.interaction import C_ETA2, C_RHO0, C_VISCOB, near_cells
 
 

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dsph import files, vtkio
+from dsph import files
 from dsph.atomic import atomic_path
 from dsph.casexml import CaseXml
 
@@ -215,6 +215,8 @@ def write_part_vtk(path: Path, idp, pos, vel, rho, ptype) -> None:
     """``PartVtk_NNNN.vtk``: legacy VTK 3.0 binary POLYDATA, float points with one vertex each,
     ``SCALARS Idp int``, then ``FIELD FieldData 3`` with ``Vel`` (float, 3), ``Rho`` (float) and
     ``Type`` (short), as ``JVtkLib::SaveVtkData`` writes them."""
+    from dsph import vtkio   # the vtk package only when a run writes VTK (-sv:vtk): 0.5 s of start-up
+
     poly = vtkio.points_polydata(np.asarray(pos, dtype=np.float32), {
         "Idp": np.asarray(idp, dtype=np.int32), "Vel": np.asarray(vel, dtype=np.float32),
         "Rho": np.asarray(rho, dtype=np.float32), "Type": np.asarray(ptype, dtype=np.int16)},

@@ -16,7 +16,7 @@ from dsph.casexml import CaseXml
 from dsph.errors import DsphError
 from solver import integrators as integ
 from solver.config import RunConfig
-from solver.eos import compute_pressure
+from dsph.eos import compute_pressure
 from solver.density_diffusion import series_is_exact
 from solver.interaction import (C_DDTGZ, C_RHO0, NO_IMAGES, compute_sps_tau, interact_state, make_passes,
                                 new_pairdata, pack_constants)

@@ -44,9 +44,46 @@ def _thread_count_unchanged():
     assert after == before, f"the test left numba's thread count at {after} (was {before})"
 
 
-def two_threads() -> None:
-    """Skip unless numba can run 2 threads here; set the count to 2 (restored by the autouse fixture)."""
+@pytest.fixture
+def thread_counts(monkeypatch):
+    """For thread-independence tests: skipped (with the reason) unless numba can run 2 threads
+    here; yields the list of every thread count the code under test set, so that the test can
+    assert that 2 threads were really in use."""
     if numba.config.NUMBA_NUM_THREADS < 2:
-        pytest.skip(f"needs 2 threads; NUMBA_NUM_THREADS is {numba.config.NUMBA_NUM_THREADS}")
-    numba.set_num_threads(2)
-    assert numba.get_num_threads() == 2
+        pytest.skip(f"needs 2 threads; NUMBA_NUM_THREADS is {numba.config.NUMBA_NUM_THREADS} here")
+    seen: list[int] = []
+    real = numba.set_num_threads
+
+    def spy(n):
+        real(n)
+        seen.append(numba.get_num_threads())
+    monkeypatch.setattr(numba, "set_num_threads", spy)
+    yield seen
+
+
+_SKIP_DIRS = {".git", ".venv", "__pycache__", ".pytest_cache", ".ruff_cache", "build"}
+
+
+def _tree_files() -> set[Path]:
+    """Files and folders of the checkout, without git's, the virtual environment and caches."""
+    found = set()
+    for root, dirs, files in os.walk(REPO):
+        dirs[:] = [d for d in dirs if d not in _SKIP_DIRS and not d.endswith(".egg-info")]
+        rel = Path(root).relative_to(REPO)
+        found.update(rel / name for name in dirs + files)
+    return found
+
+
+def pytest_sessionstart(session):
+    session.config._tree_before = _tree_files()
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """Tests write into tmp_path only: a file or folder the session left in the checkout fails it."""
+    before = getattr(session.config, "_tree_before", None)
+    if before is None:
+        return
+    new = sorted(str(p) for p in _tree_files() - before)
+    if new:
+        print(f"\nthe tests wrote into the source tree: {', '.join(new[:10])}")
+        session.exitstatus = 1

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from solver.eos import compute_pressure
+from dsph.eos import compute_pressure
 from solver.interaction import (NO_IMAGES, bound_particle, fluid_particle, new_pairdata, pack_constants,
                                 pack_pairdata)
 from solver.neighbours import CellDivision

@@ -88,13 +88,10 @@ def test_gaugecsv_contact_time_from_the_parts(tmp_path):
     np.testing.assert_allclose(vals[:, 6], [-0.5, 0.0, 0.5], atol=1e-3)
 
 
-def test_results_do_not_depend_on_thread_count(tmp_path):
-    import numba
+def test_results_do_not_depend_on_thread_count(tmp_path, thread_counts):
     data = str(SOLVER / "dambreak_2d" / "data")
-    try:
-        for n in (1, 2):
-            argv = ["-dirdata", data, "-onlymk:10", f"-threads:{n}", "-savecsv", str(tmp_path / f"F{n}")]
-            assert main(argv) == 0
-    finally:
-        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    for n in (1, 2):
+        argv = ["-dirdata", data, "-onlymk:10", f"-threads:{n}", "-savecsv", str(tmp_path / f"F{n}")]
+        assert main(argv) == 0
+    assert {1, 2} <= set(thread_counts)
     assert (tmp_path / "F1.csv").read_bytes() == (tmp_path / "F2.csv").read_bytes()

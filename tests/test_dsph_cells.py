@@ -63,18 +63,15 @@ def test_neighbours_equal_brute_force(dim, size_over_radius):
     assert sum(len(s) for s in want) > 5 * len(queries)  # the test really sees neighbours
 
 
-def test_result_does_not_depend_on_threads():
+def test_result_does_not_depend_on_threads(thread_counts):
     rng = np.random.default_rng(3)
     pos = _points(rng, 2000, 3)
     cl = build_cell_list(pos, 3, h=0.03)
-    old = numba.get_num_threads()
-    try:
-        numba.set_num_threads(1)
-        a = neighbour_lists(pos, pos, cl, 0.06)
-        numba.set_num_threads(old)
-        b = neighbour_lists(pos, pos, cl, 0.06)
-    finally:
-        numba.set_num_threads(old)
+    numba.set_num_threads(1)
+    a = neighbour_lists(pos, pos, cl, 0.06)
+    numba.set_num_threads(2)
+    b = neighbour_lists(pos, pos, cl, 0.06)
+    assert thread_counts == [1, 2]
     np.testing.assert_array_equal(a[0], b[0])
     np.testing.assert_array_equal(a[1], b[1])
 

@@ -7,6 +7,7 @@ message, the RES presets, the output folder naming and the Makefile's incrementa
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -122,8 +123,8 @@ def test_study_values_reach_the_tools(tmp_path):
     assert "-dp:0.0035" in gencase
 
 
-def make(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run(["make", "-C", str(EXAMPLES), *args], capture_output=True, text=True, timeout=60,
+def make(*args: str, env: dict | None = None, where: Path = EXAMPLES) -> subprocess.CompletedProcess:
+    return subprocess.run(["make", "-C", str(where), *args], capture_output=True, text=True, timeout=60,
                           env=env)
 
 
@@ -143,20 +144,15 @@ def test_makefile_runs_are_unique_and_shared():
     assert any("b10_V5_dp0.0035_L8.0x2.0" in s for s in thesis)
 
 
-def test_make_main_is_the_quick_5ms_cylinder_and_incremental():
-    dry = make("-n", "-B", "main", "RES=thesis").stdout  # -B: as if nothing were done yet
+def test_make_main_is_the_quick_5ms_cylinder_and_incremental(tmp_path):
+    """On a copy of examples/ (a test never writes into the source tree): the main run is the quick
+    5 m/s cylinder, it runs while its stamp is missing and is not run again once it exists."""
+    ex = tmp_path / "examples"
+    shutil.copytree(EXAMPLES, ex, ignore=shutil.ignore_patterns("out", "*_out", "__pycache__"))
+    dry = make("-n", "-B", "main", "RES=thesis", where=ex).stdout  # -B: as if nothing were done yet
     assert "RES=quick V=5" in dry and "01_cylinder_entry_2d/out/V5_dp0.01_L2.0x0.5_h1.2_c20" in dry
-    stamp = EXAMPLES / "01_cylinder_entry_2d" / "out" / "V5_dp0.01_L2.0x0.5_h1.2_c20" / "done.stamp"
-    if stamp.exists():  # a real main run is done: it is not run again
-        assert "run.sh" not in make("-n", "main").stdout
-        return
-    created = not stamp.parent.exists()
-    stamp.parent.mkdir(parents=True, exist_ok=True)
-    try:
-        assert "run.sh" in make("-n", "main").stdout  # not finished: it runs
-        stamp.touch()
-        assert "run.sh" not in make("-n", "main").stdout  # a finished run is not rerun
-    finally:
-        stamp.unlink()
-        if created:
-            stamp.parent.rmdir()
+    stamp = ex / "01_cylinder_entry_2d" / "out" / "V5_dp0.01_L2.0x0.5_h1.2_c20" / "done.stamp"
+    assert "run.sh" in make("-n", "main", where=ex).stdout  # not finished: it runs
+    stamp.parent.mkdir(parents=True)
+    stamp.touch()
+    assert "run.sh" not in make("-n", "main", where=ex).stdout  # a finished run is not rerun

@@ -8,7 +8,7 @@ import pytest
 
 from conftest import FIXTURES
 from gencase.case import build_case
-from gencase.constants import AutoValue, ConstantsDef, derive
+from gencase.constantsdef import AutoValue, ConstantsDef, derive
 from gencase.draw import rotation
 from gencase.expr import Variables
 from gencase.lattice import Lattice

@@ -21,7 +21,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numba
 import numpy as np
 import pytest
 import vtk
@@ -277,14 +276,11 @@ def test_default_threshold_is_half_the_fluid_mass(dambreak, tmp_path):
     assert top > COLUMN_Z1 + 0.5 * read_part(DATA / "Part_0000.bi4").head.dp
 
 
-def test_thread_count_does_not_change_the_file(tmp_path):
-    before = numba.get_num_threads()
-    try:
-        for n in (1, 2):
-            assert main(["-dirin", str(DATA), "-first:4", "-saveiso", str(tmp_path / f"T{n}"),
-                         f"-threads:{n}"]) == 0
-    finally:
-        numba.set_num_threads(before)
+def test_thread_count_does_not_change_the_file(tmp_path, thread_counts):
+    for n in (1, 2):
+        assert main(["-dirin", str(DATA), "-first:4", "-saveiso", str(tmp_path / f"T{n}"),
+                     f"-threads:{n}"]) == 0
+    assert {1, 2} <= set(thread_counts)
     assert (tmp_path / "T1_0004.vtk").read_bytes() == (tmp_path / "T2_0004.vtk").read_bytes()
 
 

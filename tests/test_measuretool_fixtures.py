@@ -66,14 +66,11 @@ def test_elevation(tmp_path, case):
     assert ours == real
 
 
-def test_results_do_not_depend_on_thread_count(tmp_path):
-    import numba
+def test_results_do_not_depend_on_thread_count(tmp_path, thread_counts):
     case = "dambreak_2d"
-    try:
-        for n in (1, 2):
-            assert main(["-dirdata", str(SOLVER / case / "data"), "-points", str(TOOLS / case / "elev.txt"),
-                         "-vars:+kcorr", f"-threads:{n}", "-savecsv", str(tmp_path / f"M{n}")]) == 0
-    finally:
-        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    for n in (1, 2):
+        assert main(["-dirdata", str(SOLVER / case / "data"), "-points", str(TOOLS / case / "elev.txt"),
+                     "-vars:+kcorr", f"-threads:{n}", "-savecsv", str(tmp_path / f"M{n}")]) == 0
+    assert {1, 2} <= set(thread_counts)
     for var in ("Vel", "Rhop", "Press", "Kcorr"):
         assert (tmp_path / f"M1_{var}.csv").read_bytes() == (tmp_path / f"M2_{var}.csv").read_bytes()

@@ -1,4 +1,4 @@
-"""partvtk -vars:+ace,+vor: SPH acceleration and vorticity (dsph.interaction), on known fields.
+"""partvtk -vars:+ace,+vor: SPH acceleration and vorticity (dsph.toolinteraction), on known fields.
 
 Tolerances are the measured discretisation errors with margin (values in the comments), on square
 lattices of spacing dp with h = 1.5 dp, Wendland kernel. The lattice errors are uniform over the
@@ -17,7 +17,7 @@ from dsph.cells import build_cell_list
 from dsph.eos import sound_speed, tait_pressure
 from dsph.files import CaseHeader, MkBlock, PartData, PartHead, PartValues, read_part, read_part_head
 from dsph.files import write_part, write_part_head
-from dsph.interaction import VISCO_ARTIFICIAL, ForceModel, acceleration_vorticity
+from dsph.toolinteraction import VISCO_ARTIFICIAL, ForceModel, acceleration_vorticity
 from dsph.kernels import KERNEL_WENDLAND, KernelConstants
 from measuretool.forces import boundary_acceleration
 from partvtk.cli import main

@@ -107,13 +107,25 @@ def test_restart_from_part(dambreak):
     np.testing.assert_allclose(b.pos[np.argsort(b.idp)], a.pos[np.argsort(a.idp)], atol=1e-9)
 
 
-def test_results_do_not_depend_on_thread_count(dambreak):
+def test_results_do_not_depend_on_thread_count(dambreak, thread_counts):
     """prange over target particles, fixed neighbour order, no atomics: Part files are byte-identical
     with 1 and 2 threads (they hold no run times, as DualSPHysics' -nortimes default)."""
     for nt in (1, 2):
         assert main([str(dambreak / "Case"), str(dambreak / f"out{nt}"), "-nsteps:25", "-tout:0.001",
                      f"-ompthreads:{nt}"]) == 0
+        assert f"(Threads:{nt})" in (dambreak / f"out{nt}" / "Run.out").read_text()
+    assert {1, 2} <= set(thread_counts)
     parts = sorted((dambreak / "out1" / "data").glob("Part_*.bi4"))
     assert len(parts) >= 2
     for f in parts:
         assert f.read_bytes() == (dambreak / "out2" / "data" / f.name).read_bytes(), f.name
+
+
+def test_the_vtk_package_is_loaded_only_to_write_vtk(dambreak):
+    """Importing vtk costs about half a second of start-up: a run loads it only with -sv:vtk."""
+    code = ("import sys; from solver.cli import main; "
+            "rc = main(sys.argv[1:]); print(rc, 'vtk' in sys.modules)")
+    for sv, loaded in (("binx", False), ("binx,vtk", True)):
+        argv = [str(dambreak / "Case"), str(dambreak / sv), "-nsteps:1", f"-sv:{sv}", "-ompthreads:1"]
+        r = subprocess.run([sys.executable, "-c", code, *argv], capture_output=True, text=True, cwd=REPO)
+        assert r.stdout.split()[-2:] == ["0", str(loaded)], r.stderr[-2000:]

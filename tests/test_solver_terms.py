@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from particle_sets import constants, in_input_order, interact, particle_state, tait_pressure
-from solver.eos import compute_pressure
+from dsph.eos import compute_pressure
 
 H = 0.02 * np.sqrt(2.0)
 RHO0, GAMMA, B, CS0 = 1000.0, 7.0, 1.0e5, np.sqrt(7.0 * 1.0e5 / 1000.0)

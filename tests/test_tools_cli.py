@@ -8,7 +8,7 @@ from types import SimpleNamespace
 import pytest
 
 from conftest import FIXTURES
-from dsph.interaction import INTERACTION_OPTIONS, InteractionOptions
+from dsph.toolinteraction import INTERACTION_OPTIONS, InteractionOptions
 from dsph.toolargs import OptionReader
 from dsph.tooloptions import common_rows, input_rows, interaction_rows, table
 from floatinginfo import options as floatinginfo_options
