@@ -1,16 +1,49 @@
 """The solver against real DualSPHysics 5.4 runs on the same Case.xml + Case.bi4 (fixtures).
 
-Measured agreement (pydsph vs DualSPHysics 5.4.355 CPU, 1 thread), particles matched by Idp:
-dambreak_2d (Verlet, DDT2): same steps (784, 1571, 2363, 3158), same particle counts and the same
-excluded ids at every part, max |dpos| 9.2e-7 m at part 1 and 4.5e-5 m at part 4 (dp = 0.02);
-cylinder_entry_2d (Symplectic, moving cylinder): max |dpos| 7e-8 m at part 1, 3e-6 m at part 2,
-then the splash diverges (1.5 cm at part 3); cylinder_fall_2d (floating): 1.9e-7 m at part 1.
-The default tests check part 1 with tolerance 1e-5 m (dp/2000); the slow ones every part.
-Densities are compared with a tolerance tied to the position one (0.05 kg/m^3 per 1e-5 m: a
-displacement error of that size changes the continuity sums by about that much); at part 4 of the
-dam break (position tolerance 2e-4 m) 10 of 5 235 densities differ by 0.05-0.20 kg/m^3.
-Since the pair sums are vectorised (reassociated float32 sums, as DualSPHysics's fast-math build
-may also do) the agreement is unchanged: dam break 9.8e-7 m at part 1, 1.7e-4 m at part 4.
+Particles are matched by Idp; DualSPHysics 5.4.355 CPU, 1 thread.
+
+The default tests check the first PART: same particle count and step, PART time within 1e-6
+relative (dt comes from float32 maxima, the time is their sum; measured 5e-8 to 3e-7), max
+|dpos| < 1e-5 m (dp/2000 for the dam break, dp/1000 for the cylinder entry; measured 6e-7 to
+7e-7 m and 6e-8 m) and densities within 0.05 kg/m^3 (a displacement error of 1e-5 m changes the
+continuity sums by about that much; measured 1.3e-3 and 7.3e-4 kg/m^3), plus the dam break's cell
+order, excluded ids, RunPARTs counts and in-run SWL gauge rows.
+
+The slow test holds every PART to a MEASURED BOUND (``MEASURED_BOUND``), not to a rounding
+estimate: after the first PART the float32 rounding differences grow with the flow, and by how
+much depends on the build, not only on the source.  Both codes sum their pair terms in float32;
+pydsph's pair sums are reassociated and vectorised (numba ``fastmath``), so two builds of one
+source that round differently disagree with each other already: a freshly compiled and a
+numba-cache-loaded build differ.  Measured max |dpos| of dambreak_2d (dp = 0.02 m; the same
+steps 784, 1571, 2363, 3158, particle counts and excluded ids at every PART in every build):
+
+=================================================  ========  ========  ========  ========
+build, all 2026-12-22                               PART 1    PART 2    PART 3    PART 4
+=================================================  ========  ========  ========  ========
+before that day's solver refactor, cache-loaded     5.8e-7    1.1e-6    1.6e-5    1.5e-4
+before the refactor, freshly compiled               7.2e-7    2.6e-6    1.9e-5    1.7e-4
+after the refactor, cache-loaded                    6.0e-7    4.5e-6    1.6e-5    1.5e-4
+after the refactor, freshly compiled                7.2e-7    4.3e-6    1.9e-5    1.6e-4
+a later build, freshly compiled                     7.2e-7    1.6e-6    1.5e-5    1.6e-4
+a later build, cache-loaded                         6.4e-7    1.2e-6    1.6e-5    1.5e-4
+=================================================  ========  ========  ========  ========
+
+(This docstring used to say 4.5e-5 m at PART 4 and that the vectorised pair sums left the
+agreement "unchanged"; every build measured gives 1.5e-4 to 1.7e-4 m at PART 4.)  The PART 4
+time differs from DualSPHysics's by +6.9e-8 and +6.8e-7 (relative) before the refactor and by
+-1.4e-6 to +3.7e-6 after it (several builds); the cylinder entry's PART 2 time by +1.1e-6 and
++1.8e-6.  So the slow test holds the PART 1 time to 1e-6 relative and later PARTs to 5e-6, the
+spread that rounding-equivalent builds of one source reproduce, not tighter.
+
+cylinder_entry_2d (Symplectic, moving cylinder): 6e-8 m at PART 1, 7.8e-7 / 8.3e-7 m at PART 2
+(1.2e-6 / 6.6e-7 m on the later build); after PART 2 the splash diverges chaotically (1.5 cm at
+PART 3), so only two PARTs are compared.  cylinder_fall_2d (floating): 1.8e-7, 2.7e-7,
+3.2e-7 to 4.3e-7 m at PARTs 1-3 and 6.9e-5 / 1.7e-4 m at PART 4, after the impact (the later
+build, cache-loaded / fresh).  Max |drho| in kg/m^3 at PARTs 1-4, the later build: dam break
+1.3e-3, 2.6e-3, 1.8e-2, 0.22; cylinder entry 7.3e-4, 4.5e-3; cylinder fall 6.1e-4, 8.5e-4,
+1.4e-3, 4.2e-2.  Each bound in ``MEASURED_BOUND`` beyond PART 1 is set from these values (dam
+break PART 4: the earlier 2e-4 m kept, 1.2 x the largest measured); a build outside them is a
+change to look at, not a validation failure of the physics.
 """
 import numpy as np
 import pandas as pd
@@ -42,15 +75,22 @@ def cell_order(part):
     return np.stack([key[order], part.idp[order].astype(np.int64)])
 
 
-def compare_part(ours, ref, pos_tol):
+def compare_part(ours, ref, pos_tol, rho_tol=None, time_rel=1e-6):
+    """Same count, step and ids; time within ``time_rel``; max |dpos| < ``pos_tol`` m; densities within
+    ``rho_tol`` kg/m^3 (default: 0.05 kg/m^3 per 1e-5 m of ``pos_tol``)."""
     assert ours.np == ref.np
     assert ours.step == ref.step
-    assert ours.time == pytest.approx(ref.time, rel=1e-6)
     o, r = np.argsort(ours.idp), np.argsort(ref.idp)
     np.testing.assert_array_equal(ours.idp[o], ref.idp[r])
     err = np.abs(ours.pos[o] - ref.pos[r]).max()
+    drho = np.abs(ours.rhop[o].astype(float) - ref.rhop[r]).max()
+    print(f"PART {ref.cpart}: time {(ours.time - ref.time) / ref.time:+.2e} relative, max |dpos| "
+          f"{err:.3g} m, max |drho| {drho:.3g} kg/m^3")
+    assert ours.time == pytest.approx(ref.time, rel=time_rel)
     assert err < pos_tol, f"max position difference {err:.3g} m"
-    np.testing.assert_allclose(ours.rhop[o], ref.rhop[r], atol=0.05 * pos_tol / 1e-5)
+    if rho_tol is None:
+        rho_tol = 0.05 * pos_tol / 1e-5
+    np.testing.assert_allclose(ours.rhop[o], ref.rhop[r], atol=rho_tol)
 
 
 def test_dambreak_first_part_matches_dualsphysics(tmp_path):
@@ -88,11 +128,22 @@ def test_cylinder_entry_first_part_matches_dualsphysics(tmp_path):
     assert (out / "data" / "PartMotionRef.ibi4").is_file()
 
 
+#: Measured bounds per PART 1, 2, ...: (max |dpos| [m], max |drho| [kg/m^3]), set from the values of the
+#: module docstring (PART 1: the default tests' rounding bands).
+MEASURED_BOUND = {
+    "dambreak_2d": [(1e-5, 0.05), (1e-5, 0.05), (5e-5, 0.1), (2e-4, 0.5)],
+    "cylinder_entry_2d": [(1e-5, 0.05), (1e-5, 0.05)],
+    "cylinder_fall_2d": [(1e-5, 0.05), (1e-5, 0.05), (1e-5, 0.05), (5e-4, 0.2)],
+}
+#: PART time, relative: float32 dt sums at PART 1; the spread of rounding-equivalent builds after it.
+TIME_REL = (1e-6, 5e-6)
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("name, nparts, tol", [("dambreak_2d", 4, 2e-4), ("cylinder_entry_2d", 2, 2e-5),
-                                                ("cylinder_fall_2d", 4, 1e-3)])
-def test_all_parts_match_dualsphysics(tmp_path, name, nparts, tol):
+@pytest.mark.parametrize("name", sorted(MEASURED_BOUND))
+def test_all_parts_within_measured_bound_of_dualsphysics(tmp_path, name):
     out = run_case(tmp_path, name)
-    for k in range(1, nparts + 1):
+    for k, (pos_tol, rho_tol) in enumerate(MEASURED_BOUND[name], start=1):
         ref = read_part(FIXTURES / "solver" / name / "data" / f"Part_{k:04d}.bi4")
-        compare_part(read_part(out / "data" / f"Part_{k:04d}.bi4"), ref, tol)
+        compare_part(read_part(out / "data" / f"Part_{k:04d}.bi4"), ref, pos_tol, rho_tol,
+                     TIME_REL[0] if k == 1 else TIME_REL[1])
