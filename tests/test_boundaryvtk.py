@@ -85,9 +85,19 @@ def test_moved_shape_sits_on_the_body_particles(tmp_path, capsys, case, mk, radi
         rp = np.hypot(body[:, 0] - centre[0], body[:, 2] - centre[2])
         assert rp.max() < radius + DP, c
         assert np.all(np.abs(pts[:, 1]) == pytest.approx(0.1))   # 2-D: y of the shape kept
-    # the body moved: the floating cylinder fell 0.13 m, the moving one 0.2 m at 5 m/s
+    # The body moved as the fixture says: the floating cylinder's centre in the real PartFloatInfo
+    # (0.132 m down by PART 4), the moving one's reference points in the real PartMotionRef (0.2 m).
+    # Within 1e-6 m (1e-4 dp; float32 particle positions at ~0.4 m: ulp 3e-8 m); measured 1e-9 m
+    # (floating) and 4e-9 m (moving), 2026-12-22.
+    if mk == 60:
+        fi = read_float_info(d / "data" / "PartFloatInfo.ibi4").parts
+        fell = fi[0].center[0, 2] - fi[4].center[0, 2]
+    else:
+        mr = read_motion_ref(d / "data" / "PartMotionRef.ibi4").parts
+        fell = mr[0].posref[:, 2].mean() - mr[4].posref[:, 2].mean()
+    assert fell > 0.1
     z0, z4 = (_points(d / "out" / f"Body_{c:04d}.vtk")[:, 2].mean() for c in (0, 4))
-    assert z0 - z4 == pytest.approx(0.132174 if mk == 60 else 0.2, abs=1e-4)
+    assert z0 - z4 == pytest.approx(fell, abs=1e-6)
 
 
 def test_savevtk_of_all_shapes_is_gencase_file_again(tmp_path):

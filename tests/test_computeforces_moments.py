@@ -31,9 +31,9 @@ def _my(pos, force, p):
     return math.fsum(((pos[:, 2] - p[2]) * force[:, 0] - (pos[:, 0] - p[0]) * force[:, 2]).tolist())
 
 
-@pytest.fixture(scope="module")
-def entry(tmp_path_factory):
-    out = tmp_path_factory.mktemp("m") / "M"
+def entry_moments(folder) -> tuple:
+    """computeforces with every moment option on the entering cylinder: (header, rows, per-PART forces)."""
+    out = folder / "M"
     argv = ["-dirdata", str(ENTRY), "-onlymk:20",
             "-momentaxisex:0.5:0:0.45:0.5:1:0.45:Mc", "-momentaxisex:0.2:0:0.1:0.2:1:0.1:Mq",
             "-momentaxisin:0.5:0:0.45:0.5:1:0.45:Mcin", "-momentaxis:0.5:1:0.45:0.5:0:0.45",
@@ -42,6 +42,11 @@ def entry(tmp_path_factory):
     parts = list(iter_part_forces(parse_args(argv)))
     head, rows = _csv(out.with_suffix(".csv"))
     return head, rows, parts
+
+
+@pytest.fixture(scope="module")
+def entry(tmp_path_factory):
+    return entry_moments(tmp_path_factory.mktemp("m"))
 
 
 def test_header_and_units(entry):
@@ -75,22 +80,26 @@ def test_extrinsic_moment_matches_independent_sum(entry):
         assert abs(row[8] - (row[7] + shift)) <= 1e-12 * (scale + abs(shift)) + 1e-11 * abs(row[8])
 
 
+def symmetry_ratios(rows) -> list[float]:
+    """|M| / (|F| r) of the -momentaxisin column about the cylinder centre, for the PARTs with a force."""
+    return [abs(row[9]) / (row[6] * 0.1) for row in rows if row[6] > 0]
+
+
 def test_intrinsic_axis_follows_the_cylinder(entry):
     """-momentaxisin through the initial centre = moment about the current centroid (the cylinder
     translates, no rotation); the old -momentaxis with the axis reversed is its negative. The
-    entering cylinder is symmetric about x = 0.5: |M| / (|F| r) measured 2.0e-8 (t=0.01), 2.1e-7,
-    5.4e-4, 1.7e-2 (t=0.04, when the splash has broken the symmetry)."""
+    entering cylinder is symmetric about x = 0.5 until the splash breaks the symmetry: |M| / (|F| r)
+    < 1e-5 at t = 0.01 and 0.02 s (measured 2.3e-8, 2.0e-7).  After that (5.4e-4, 1.7e-2 at
+    t = 0.03, 0.04 s) there is no independent value: test_regression_tools.py."""
     _, rows, parts = entry
-    ratios = []
     shift = C0 - parts[0].pos.mean(axis=0)        # given point - centroid of the particles at t=0
     for row, pf in zip(rows, parts):
         c = pf.pos.mean(axis=0) + shift
         scale = float(np.abs(pf.force).sum()) + 1e-30
         assert abs(row[9] - _my(pf.pos, pf.force, c)) <= 1e-9 * scale
         assert row[10] == pytest.approx(-row[9], rel=1e-12, abs=1e-12 * scale)
-        if row[6] > 0:
-            ratios.append(abs(row[9]) / (row[6] * 0.1))
-    assert len(ratios) == 4 and max(ratios[:2]) < 1e-5 and max(ratios) < 0.05, ratios
+    ratios = symmetry_ratios(rows)
+    assert len(ratios) == 4 and max(ratios[:2]) < 1e-5, ratios
     assert abs(parts[-1].pos.mean(axis=0)[2] - (0.45 - 5 * rows[-1][1])) < 2e-3  # centre did move
 
 

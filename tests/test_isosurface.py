@@ -11,9 +11,10 @@ No real IsoSurface output exists among the fixtures, so the checks are physical:
   (per unit width) of the particles still in the domain: measured ratio 1.0011 .. 1.0030.
 * 3-D block 16 x 11 x 8 dp (dp 0.02, h = 2.08 dp): the surface is closed, its bounds are the particle
   box +- dp/2 within 0.003 dp, the top face (away from the edges) lies within 0.015 dp of
-  z_top + dp/2; the enclosed volume is 0.899 of the particle box and the cross-section of the
-  slice x = 0.15 0.949 of the rectangle: the kernel sum rounds the edges and corners (on an edge
-  the kernel sum at the box face is 1/4 instead of 1/2), over a radius ~h.
+  z_top + dp/2.  The kernel sum rounds the edges and corners (on an edge the kernel sum at the box
+  face is 1/4 instead of 1/2) over a radius ~h, so the enclosed volume (0.899 of the particle box)
+  and the slice's area (0.949 of the rectangle) have no independent value here: their bands, and
+  the one on the line's error with nodes 2 dp apart, are regressions in test_regression_tools.py.
 """
 from __future__ import annotations
 
@@ -130,16 +131,20 @@ def dambreak(tmp_path_factory):
     return out
 
 
-@pytest.fixture(scope="module")
-def block(tmp_path_factory):
-    """Case.bi4 of the 3-D block (our gencase) and isosurface -casein on it, with two slices."""
-    d = tmp_path_factory.mktemp("iso3d")
+def make_block(d: Path) -> Path:
+    """Case.bi4 of the 3-D block (our gencase) in ``d`` and isosurface -casein on it: the surface
+    ``out/Surface_0000.vtk`` and the slice x = 0.15 ``out/Slice_0000.vtk``."""
     (d / "Block_Def.xml").write_text(BLOCK_DEF)
     assert gencase_main([str(d / "Block_Def"), str(d / "Case"), "-save:-vtkcells,-vtkfreept"]) == 0
     assert main(["-casein", str(d / "Case"), "-saveiso", str(d / "out" / "Surface"),
                  "-saveslice", str(d / "out" / "Slice"), "-slicevec:0.15:0.1:0:1:0:0",
                  "-vars:+idp,mk"]) == 0
     return d
+
+
+@pytest.fixture(scope="module")
+def block(tmp_path_factory):
+    return make_block(tmp_path_factory.mktemp("iso3d"))
 
 
 def test_dambreak_part0_line_on_the_column_box(dambreak):
@@ -210,11 +215,6 @@ def test_3d_block_surface(block):
     edges.ManifoldEdgesOff()
     edges.Update()
     assert edges.GetOutput().GetNumberOfCells() == 0                   # a closed surface
-    props = vtk.vtkMassProperties()
-    props.SetInputData(poly)
-    props.Update()
-    ratio = props.GetVolume() / np.prod(hi - lo)
-    assert 0.87 < ratio < 0.93                                         # measured 0.899 (round edges)
     arrays = _arrays(poly)
     assert sorted(arrays) == ["Idp", "Mk", "Vel"]
     assert np.all(arrays["Vel"] == 0) and np.all(arrays["Mk"] == 1)
@@ -232,8 +232,7 @@ def test_3d_block_slice(block):
     assert np.abs(pts.max(axis=0)[1:] - hi[1:]).max() < 0.02 * dp
     loops = _loops(poly, (1, 2))
     assert len(loops) == 1 and loops[0][0]
-    ratio = loops[0][1] / ((hi[1] - lo[1]) * (hi[2] - lo[2]))
-    assert 0.93 < ratio < 1.0                                          # measured 0.949 (round corners)
+    assert loops[0][1] < (hi[1] - lo[1]) * (hi[2] - lo[2])             # inside the rectangle (round corners)
 
 
 def test_3d_slice_data_modes(block, tmp_path):
@@ -291,14 +290,24 @@ def test_no_particle_selected_gives_an_empty_file(tmp_path):
     assert poly.GetNumberOfPoints() == 0 and poly.GetNumberOfCells() == 0
 
 
-def test_node_distance_and_limits(tmp_path):
+def top_line_error(tmp_path: Path, distnode_dp: float) -> float:
+    """Largest distance, in dp, of dam break PART 0's iso-line top (0.1 < x < 0.9) from z = 2 + dp/2,
+    with nodes ``distnode_dp`` dp apart."""
     dp = read_part(DATA / "Part_0000.bi4").head.dp
     assert main(["-dirin", str(DATA), "-last:0", "-saveiso", str(tmp_path / "C"),
-                 "-distnode_dp:2"]) == 0
+                 f"-distnode_dp:{distnode_dp}"]) == 0
     pts = _points(read_polydata(tmp_path / "C_0000.vtk"))
     top = pts[(pts[:, 0] > 0.1) & (pts[:, 0] < 0.9) & (pts[:, 2] > 1.5), 2]
-    # Linear interpolation between nodes 2 dp apart: measured 0.19 dp (0.006 dp at 1 dp).
-    assert np.abs(top - (COLUMN_Z1 + dp / 2)).max() < 0.25 * dp
+    assert len(top) > 10
+    return float(np.abs(top - (COLUMN_Z1 + dp / 2)).max() / dp)
+
+
+def test_node_distance_and_limits(tmp_path):
+    dp = read_part(DATA / "Part_0000.bi4").head.dp
+    # Nodes 2 dp apart: the option takes effect (worse than the 0.05 dp that 1 dp nodes meet), and the
+    # line stays between the two nodes that straddle the iso-value, within one node distance (2 dp)
+    # of the box.  Measured 0.19 dp; its tighter band is a regression (test_regression_tools.py).
+    assert 0.05 < top_line_error(tmp_path, 2) < 2.0
     # -iso_limits: only the part of the line inside them.
     assert main(["-dirin", str(DATA), "-last:0", "-saveiso", str(tmp_path / "Q"),
                  "-iso_limits:0.5:-1:1.5:2:1:3"]) == 0

@@ -1,14 +1,20 @@
 """partvtk -vars:+ace,+vor: SPH acceleration and vorticity (dsph.toolinteraction), on known fields.
 
-Tolerances are the measured discretisation errors with margin (values in the comments), on square
-lattices of spacing dp with h = 1.5 dp, Wendland kernel. The lattice errors are uniform over the
-interior: they are the kernel-gradient normalisation error of the lattice sum,
-sum_b V_b (-F_ab) x_ab^2 - 1 (-0.26 % in 2-D, +0.06 % in 3-D at h = 1.5 dp; -0.78 % in 2-D at
-h = 1.414 dp, -1.5 % in 3-D at h = 1.2 dp).
+Square lattices of spacing dp with h = 1.5 dp, Wendland kernel. On a lattice the SPH vorticity of
+a rigid rotation (2 Omega) or a shear (k) is the exact value times the kernel-gradient
+normalisation sum of the lattice, S = sum_b V_b (-F_ab) x_ab^2 (F the kernel's gradient factor,
+V_b = dp^dim), the same for every interior particle: S - 1 = -0.26 % in 2-D and +0.06 % in 3-D at
+h = 1.5 dp (-0.78 % in 2-D at h = 1.414 dp, -1.5 % in 3-D at h = 1.2 dp).  The tests compute S
+independently in float64 from the spec's coded Wendland constants (:func:`lattice_sum`) and check
+the vorticity against it to rtol 1e-5, float32 rounding (measured 1e-7 to 5e-7).
+
+The bands drawn round our own acceleration of hydrostatic states are in test_regression_tools.py;
+the gap between that acceleration and the analytic 0 is recorded here as a strict xfail.
 """
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from vtk.util.numpy_support import vtk_to_numpy
 
 from conftest import FIXTURES
@@ -24,6 +30,19 @@ from partvtk.cli import main
 
 RHO0, B, GAMMA, G = 1000.0, 1e5, 7.0, (0.0, 0.0, -9.81)
 CS0 = sound_speed(B, RHO0, GAMMA)
+#: Wendland gradient factor F = beta_D (1 - q/2)^3 / h^(dim+2), beta_D as coded (spec 1.3)
+WENDLAND_BETA = {2: -2.7852, 3: -2.08891}
+
+
+def lattice_sum(dp: float, h: float, dim: int) -> float:
+    """S = sum_b V_b (-F_ab) x_ab^2 over the neighbours of a lattice point, in float64."""
+    n = int(np.ceil(2 * h / dp))
+    ax = np.arange(-n, n + 1) * dp
+    r = np.column_stack([g.ravel() for g in np.meshgrid(*[ax] * dim, indexing="ij")])
+    rr = np.linalg.norm(r, axis=1)
+    q = rr / h
+    f = np.where((q <= 2) & (rr > 0), WENDLAND_BETA[dim] / h ** (dim + 2) * (1 - q / 2) ** 3, 0.0)
+    return float(np.sum(dp ** dim * -f * r[:, 0] ** 2))
 
 
 def _lattice(dp: float, n: int, dim: int) -> np.ndarray:
@@ -59,8 +78,9 @@ def test_vorticity_of_rigid_rotation_2d_is_twice_omega():
     inner = _interior(pos, h, 2)
     assert inner.sum() > 400
     np.testing.assert_array_equal(vor[:, [0, 2]], 0.0)             # 2-D: only omega_y
-    # measured: omega_y / 2W - 1 = -2.605e-3 for every interior particle
-    np.testing.assert_allclose(vor[inner, 1], 2 * w, rtol=4e-3)
+    s = lattice_sum(dp, h, 2)
+    assert s - 1 == pytest.approx(-2.605e-3, abs=1e-6)            # the lattice error: -0.26 %
+    np.testing.assert_allclose(vor[inner, 1], 2 * w * s, rtol=1e-5)
 
 
 def test_vorticity_of_linear_shear_2d():
@@ -69,8 +89,8 @@ def test_vorticity_of_linear_shear_2d():
     vel = np.column_stack([k * pos[:, 2], np.zeros(len(pos)), np.zeros(len(pos))])   # v_x = k z
     _, vor = _ace_vor(pos, vel, np.full(len(pos), RHO0), dp, h, 2)
     inner = _interior(pos, h, 2)
-    # omega_y = dv_x/dz = k; measured omega_y / k - 1 = -2.605e-3 (the sign fixes the cross product)
-    np.testing.assert_allclose(vor[inner, 1], k, rtol=4e-3)
+    # omega_y = dv_x/dz = k on the lattice: k S (the sign fixes the cross product)
+    np.testing.assert_allclose(vor[inner, 1], k * lattice_sum(dp, h, 2), rtol=1e-5)
     np.testing.assert_array_equal(vor[:, [0, 2]], 0.0)
 
 
@@ -82,8 +102,9 @@ def test_vorticity_of_rigid_rotation_3d():
     _, vor = _ace_vor(pos, vel, np.full(len(pos), RHO0), dp, h, 3)
     inner = _interior(pos, h, 3)
     assert inner.sum() == 216
-    # measured: omega / 2 Omega - 1 = +6.2e-4 per component
-    np.testing.assert_allclose(vor[inner], np.broadcast_to(2 * omega, vor[inner].shape), rtol=2e-3)
+    s = lattice_sum(dp, h, 3)
+    assert s - 1 == pytest.approx(6.2e-4, abs=1e-6)               # the lattice error: +0.06 %
+    np.testing.assert_allclose(vor[inner], np.broadcast_to(2 * omega * s, vor[inner].shape), rtol=1e-5)
 
 
 def test_uniform_cloud_accelerates_with_gravity():
@@ -96,19 +117,40 @@ def test_uniform_cloud_accelerates_with_gravity():
     np.testing.assert_array_equal(vor, 0.0)
 
 
-def test_pressure_gradient_balances_gravity_on_a_hydrostatic_lattice():
-    """rho from the Tait hydrostatic profile: the pressure term cancels g in the interior."""
+def hydrostatic_lattice():
+    """A 30 x 30 lattice at rest, rho from the Tait hydrostatic profile (mass rho0 dp^2 each, as
+    GenCase fills): (ace, interior mask, lattice sum S)."""
     dp, h = 0.01, 0.015
     pos = _lattice(dp, 30, 2)
     ztop = pos[:, 2].max() + dp / 2
     rhop = RHO0 * (1 + RHO0 * 9.81 * (ztop - pos[:, 2]) / B) ** (1 / GAMMA)
     ace, _ = _ace_vor(pos, np.zeros_like(pos), rhop, dp, h, 2, visco=0.1)
-    inner = _interior(pos, h, 2)
-    # measured: max |ace.x| = 1.1e-5, max |ace.z| = 0.162, mean ace.z = -0.106 m/s^2 (1.1 % of g;
-    # without the pressure term it would be -9.81)
+    return ace, _interior(pos, h, 2), lattice_sum(dp, h, 2)
+
+
+def test_hydrostatic_lattice_has_no_horizontal_acceleration():
+    """The lattice and the field are symmetric in x: ace.x = 0 to float32 rounding of the pair sums
+    (~1e-6 of the 9.81 m/s^2 they cancel; measured 1.1e-5 m/s^2)."""
+    ace, inner, _ = hydrostatic_lattice()
     assert np.abs(ace[inner, 0]).max() < 1e-4
-    assert np.abs(ace[inner, 2]).max() < 0.2
-    assert -0.15 < ace[inner, 2].mean() < 0
+
+
+@pytest.mark.xfail(strict=True, reason="known gap: measured mean ace.z -0.106 m/s^2, max |ace.z| 0.162 "
+                                       "(2026-12-22); the analytic 0 plus the lattice sum supports "
+                                       "|ace.z| <= g |1 - S| = 0.026 m/s^2")
+def test_pressure_gradient_balances_gravity_on_a_hydrostatic_lattice():
+    """rho from the Tait hydrostatic profile: the pressure term cancels g (analytic: ace = 0).  On the
+    lattice the pressure gradient comes out S times the exact one, so what the reference supports is
+    |ace.z| <= g |1 - S| = 0.026 m/s^2 in the interior.  Measured: mean -0.106, max |ace.z| 0.162.
+    The rest is the state, not the operator: the particles sit on a uniform lattice with mass rho0 dp^2
+    while their densities vary, so their volumes m/rho do not tile it (an O(p / (rho0 c0^2)) error,
+    0.4 % at the bottom here).  With B = 1e7 instead of 1e5 the same lattice gives mean -0.0264
+    m/s^2 = -g (1 - S) within 3 %."""
+    ace, inner, s = hydrostatic_lattice()
+    band = 9.81 * abs(1 - s)
+    print(f"ace.z mean {ace[inner, 2].mean():.4f}, max |ace.z| {np.abs(ace[inner, 2]).max():.4f} m/s^2, "
+          f"band {band:.4f}")
+    assert np.abs(ace[inner, 2]).max() <= band
 
 
 def _dambreak_part0():
@@ -117,9 +159,8 @@ def _dambreak_part0():
 
 
 def test_ace_of_gencase_hydrostatic_state(tmp_path):
-    """Real DualSPHysics dambreak_2d PART 0 (GenCase's hydrostatic fill, at rest): in the fluid
-    interior the pressure gradient balances gravity to ~1.7 % of g; boundary Ace = ComputeForces'
-    fluid acceleration + g."""
+    """Real DualSPHysics dambreak_2d PART 0 (GenCase's hydrostatic fill, at rest): 2-D (Ace.y = 0);
+    boundary Ace = ComputeForces' fluid acceleration + g."""
     data, part = _dambreak_part0()
     assert main(["-dirdata", str(data), "-files:0", "-savecsv", str(tmp_path / "P"),
                  "-vars:-all,+type,+ace"]) == 0
@@ -132,10 +173,7 @@ def test_ace_of_gencase_hydrostatic_state(tmp_path):
     lo, hi = pos[fl].min(axis=0), pos[fl].max(axis=0)
     inner = fl & np.all([(pos[:, i] > lo[i] + 2 * hh) & (pos[:, i] < hi[i] - 2 * hh) for i in (0, 2)], axis=0)
     assert inner.sum() > 4000
-    # measured: max |ace.x| = 0.0025, max |ace.z| = 0.168, mean ace.z = -0.124 m/s^2 (g = 9.81)
-    assert np.abs(ace[inner, 0]).max() < 0.01
-    assert np.abs(ace[inner, 2]).max() < 0.2
-    assert abs(ace[inner, 2].mean()) < 0.15
+    # the interior's bands (measured 0.0025, 0.168, -0.124 m/s^2) are regressions: test_regression_tools
     np.testing.assert_array_equal(ace[:, 1], 0.0)
     # Boundary particles: the fluid's push as ComputeForces computes it, plus gravity.
     h = part.head
@@ -183,7 +221,7 @@ def test_cli_writes_ace_and_vor_in_vtk_and_csv(tmp_path):
                         "Vor.x [1/s];Vor.y [1/s];Vor.z [1/s];")
     t = np.genfromtxt(tmp_path / "C_0000.csv", delimiter=";", skip_header=4)[:, :-1]
     inner = _interior(t[:, :3], h, 2)
-    np.testing.assert_allclose(t[inner, 7], 4.0, rtol=4e-3)     # measured -2.6e-3, as above
+    np.testing.assert_allclose(t[inner, 7], 4.0 * lattice_sum(0.01, h, 2), rtol=1e-5)   # as above
     pd = vtkio.read_polydata(tmp_path / "V_0000.vtk").GetPointData()
     arrays = {pd.GetArrayName(i): vtk_to_numpy(pd.GetArray(i)) for i in range(pd.GetNumberOfArrays())}
     assert {"Idp", "Vel", "Rhop", "Press", "Type", "Ace", "Vor"} <= set(arrays)

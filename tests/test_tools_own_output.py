@@ -160,18 +160,6 @@ def test_computeforces_cylinder_with_cs(entry, tmp_path):
     np.testing.assert_allclose(df["vt/r [-]"], 5.0 * (df["Time [s]"] - 0.01) / 0.1, atol=3e-5)
 
 
-def test_computeforces_still_tank_at_t0_is_half_the_water_weight(entry, tmp_path):
-    """At PART 0 the tank's DBC particles hold rhop0 (p = 0) while the fluid is hydrostatic, so the
-    symmetric pressure term (p_a + p_b)/(rho_a rho_b) carries only the fluid half: the vertical
-    force is about half the weight of the water, rho0 g H L = 2943 N/m (2-D, L = 1 m)."""
-    out = tmp_path / "Tank.csv"
-    assert computeforces(["-dirdata", str(entry / "data"), "-first:0", "-last:0", "-onlymk:10",
-                          "-savecsv", str(out)]) == 0
-    fz = pd.read_csv(out, sep=";")["ForceFluid.z [N/m]"].iloc[0]
-    weight = RHO0 * G * DEPTH * 1.0
-    assert -0.55 * weight < fz < -0.42 * weight
-
-
 def test_floatinginfo_free_fall(fall, tmp_path):
     assert floatinginfo(["-dirdata", str(fall / "data"), "-savemotion:0", "-penetration",
                          "-savedata", str(tmp_path / "F")]) == 0
