@@ -10,6 +10,9 @@ from dsph.kernels import KernelConstants
 from measuretool.interpolate import kernel_sums, shepard
 from measuretool.points import parse_points_def, read_points_file, read_points_pos
 
+#: Wendland alpha_D times h^dim as DualSPHysics codes it (spec 1.3): 0.557 (2-D), 0.41778 (3-D).
+WENDLAND_ALPHA = {2: 0.557, 3: 0.41778}
+
 
 def _pts(tmp_path, text):
     f = tmp_path / "p.txt"
@@ -78,7 +81,14 @@ def test_pointspos(tmp_path):
 def test_interpolation_of_constant_and_linear_fields(dim):
     """On a regular lattice the Shepard interpolation returns a constant exactly and, at lattice
     points (symmetric neighbourhood), a linear field exactly; the kernel sum is ~1 (lattice
-    quadrature of the Wendland kernel at h/dp = 1.2-1.5: within 3 %)."""
+    quadrature of the Wendland kernel at h/dp = 1.2-1.5: within 3 %).
+
+    Off the lattice, Shepard of a linear field f is f at the kernel-weighted centroid
+    x_W = sum_j W_j x_j / sum_j W_j, not f(x) (the first moment of the lattice does not vanish
+    there): an independent float64 evaluation of x_W (Wendland (1 - q/2)^4 (2q + 1); the constant
+    alpha_D cancels) gives the expected value to float32 rounding (measured 1e-9 to 2e-8
+    relative), and so does the kernel sum with the coded alpha_D (measured 1e-7).  The off-lattice
+    point's Shepard error f(x_W) - f(x) is -3.0e-4 (2-D) and -1.5e-5 (3-D) here."""
     dp = 0.01
     h = (1.2 if dim == 2 else 1.5) * dp
     n = 21
@@ -102,9 +112,15 @@ def test_interpolation_of_constant_and_linear_fields(dim):
     np.testing.assert_allclose(ksum, 1.0, atol=0.03)
     np.testing.assert_allclose(out[:, 0], 7.5, rtol=1e-6)
     np.testing.assert_allclose(out[0, 1], 3.0 + 2.0 * mid - 5.0 * mid, rtol=1e-6)
-    # off-lattice: linear fields are only approximately reproduced by Shepard
+    # independent float64 lattice sums: kernel sum and the Shepard centroid of each point
+    q = np.linalg.norm(points[:, None, :] - pos[None, :, :], axis=2) / h
+    w = np.where(q <= 2.0, (1.0 - q / 2.0) ** 4 * (2.0 * q + 1.0), 0.0)
+    np.testing.assert_allclose(ksum, WENDLAND_ALPHA[dim] / h ** dim * w.sum(axis=1) * dp ** dim, rtol=1e-6)
+    centroid = w @ pos / w.sum(axis=1)[:, None]
+    np.testing.assert_allclose(out[:, 1], 3.0 + 2.0 * centroid[:, 0] - 5.0 * centroid[:, 2], rtol=1e-6)
+    # the off-lattice point really is off: Shepard does not give f(x) there
     exact = 3.0 + 2.0 * points[1, 0] - 5.0 * points[1, 2]
-    np.testing.assert_allclose(out[1, 1], exact, atol=0.01)
+    assert abs(out[1, 1] - exact) > 5e-6       # 5 x the rtol above at |f| = 2.7
     # far away: no particle, kernel sum 0, dummy value
     far, s = kernel_sums(np.array([[5.0, 0.0, 5.0]]), cells, pos, vol, values, kc)
     assert far[0] == 0 and np.all(shepard(far, s, 0.5, -1.0, True) == -1.0)

@@ -175,12 +175,15 @@ def test_nested_object_rotates_about_an_axis_carried_by_the_parent():
             '<objreal ref="0"><begin mov="1" start="0"/>'
             '<mvrot id="1" duration="5"><vel ang="90"/><axisp1 x="0" y="0" z="0"/>'
             '<axisp2 x="0" y="0" z="1"/></mvrot></objreal></obj>')
+    # x(t) = c(t) + R(omega t) (x0 - c0), c(t) = (t, 0, 0).  The discrete update has no splitting error:
+    # each step carries the axis by the parent's displacement d first and then rotates about it,
+    # x' = R(w dt; c + d)(x + d), so x' - (c + d) = R(w dt)(x - c) exactly and the steps compose to
+    # R(w t) for any dt sequence.  Hence the double-sum tolerance, not an ODE limit (measured
+    # 2e-16 after 2000 uneven steps, 4e-15 after 8000).
     tend = 0.5
     p, _ = run(system(body), [[0.2, 0.0, 0.0]], tend, nsteps=2000)
-    # exact composition of a rotation about a moving centre, evaluated as an ODE limit
-    # x(t) = c(t) + R(omega t) (x0 - c0): c(t) = (t, 0, 0)
     exp = np.array([tend, 0, 0]) + rot_about([0.2, 0, 0], np.zeros(3), [0, 0, -1], math.radians(90 * tend))
-    np.testing.assert_allclose(p[0], exp, atol=1e-3)
+    np.testing.assert_allclose(p[0], exp, atol=TOL)
 
 
 def test_motion_from_files(tmp_path):

@@ -101,6 +101,10 @@ def test_laminar_viscosity():
 
 @pytest.mark.parametrize("ddt", [1, 2])
 def test_density_diffusion_fluid_pair(ddt):
+    """Molteni (1) and Fourtakas (2) density diffusion of a pair at rest: rtol 1e-5, the float32 band of
+    this file.  The pair has no velocity, so ``ar0`` is 0 and the difference cancels nothing; the
+    float32 hydrostatic part rho^H of DDT 2 (-0.28 kg/m^3, about 5 % of the density difference) is
+    the least exact term.  Measured (2026-12-22): 5e-7 (DDT 1) and 1.0e-6 (DDT 2) relative."""
     ra, rb = np.array([0.0, 0, 0]), np.array([0.01, 0, 0.02])
     rho = [1004.0, 999.0]
     _, ar0, _ = setup([ra, rb], [[0, 0, 0]] * 2, rho, [3, 3], ddt=0)
@@ -114,7 +118,8 @@ def test_density_diffusion_fluid_pair(ddt):
     else:
         rhoh = RHO0 * ((1 + RHO0 * 9.81 / B * (ra[2] - rb[2])) ** (1 / GAMMA) - 1)
         expect = -k * ((rho[1] - rho[0]) - rhoh) * MF / rho[1] * (rab @ grad) / (r2 + (0.1 * H) ** 2)
-    np.testing.assert_allclose(ar1[0] - ar0[0], expect, rtol=2e-4)
+    assert ar0[0] == 0.0
+    np.testing.assert_allclose(ar1[0] - ar0[0], expect, rtol=1e-5)
 
 
 @pytest.mark.parametrize("ddt, cancelled", [(1, True), (2, True), (3, False)])
