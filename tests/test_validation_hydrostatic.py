@@ -9,7 +9,10 @@ Bottom pressure: per PART a least-squares line p(z) through the Tait pressure
 p = B((rho/rho0)^gamma - 1) of all fluid particles deeper than 2h below the surface (the free
 surface's truncated kernel is left out), evaluated at the bottom row's mean z; expected
 rho0 g (zs - z) with zs = mean top particle of each column + dp/2 (the water volume gencase drew).
-Tolerance 2 % on the time-averaged bottom pressure and on the slope (against rho0 g).
+Tolerance 2 % on the time-averaged bottom pressure and on the slope (against rho0 g), the brief's
+(benchmarks/stress/run.py).  Measured (2026-12-22): bottom pressure ratio 1.0092 and slope 1.0096
+rho0 g at dp 0.02 (1 s), 1.0098 and 1.0102 at dp 0.01 (2 s): about 1 % high, at half the band.
+The bottom row itself (not the fit) is the known gap of test_solver_validation.
 """
 from __future__ import annotations
 
