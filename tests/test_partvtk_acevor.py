@@ -135,9 +135,10 @@ def test_hydrostatic_lattice_has_no_horizontal_acceleration():
     assert np.abs(ace[inner, 0]).max() < 1e-4
 
 
-@pytest.mark.xfail(strict=True, reason="known gap: measured mean ace.z -0.106 m/s^2, max |ace.z| 0.162 "
-                                       "(2026-12-22); the analytic 0 plus the lattice sum supports "
-                                       "|ace.z| <= g |1 - S| = 0.026 m/s^2")
+@pytest.mark.xfail(strict=True, raises=AssertionError,
+                   reason="known gap: measured mean ace.z -0.106 m/s^2, max |ace.z| 0.162 "
+                          "(2026-12-22); the analytic 0 plus the lattice sum supports "
+                          "|ace.z| <= g |1 - S| = 0.026 m/s^2")
 def test_pressure_gradient_balances_gravity_on_a_hydrostatic_lattice():
     """rho from the Tait hydrostatic profile: the pressure term cancels g (analytic: ace = 0).  On the
     lattice the pressure gradient comes out S times the exact one, so what the reference supports is

@@ -97,8 +97,9 @@ def test_hydrostatic_tank_buoyancy(tmp_path_factory, dp):
 
 
 @pytest.mark.parametrize("dp", [0.01, pytest.param(0.02, marks=pytest.mark.xfail(
-    strict=True, reason="known gap: bottom-row pressure measured +2.90 % of rho0 g (H - z) at dp 0.02 "
-                        "(2026-12-22; +1.76 % at dp 0.01); the brief's tolerance is 2 %"))])
+    strict=True, raises=AssertionError,
+    reason="known gap: bottom-row pressure measured +2.90 % of rho0 g (H - z) at dp 0.02 "
+           "(2026-12-22; +1.76 % at dp 0.01); the brief's tolerance is 2 %"))])
 def test_hydrostatic_tank_bottom_row_pressure(tmp_path_factory, dp):
     r = tank(tmp_path_factory, dp)
     assert r["p_bottom"] == pytest.approx(r["p_expect"], rel=0.02)
@@ -152,8 +153,9 @@ def test_dambreak_front_not_behind_martin_moyce(tmp_path_factory):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="known gap: measured lead 0.258 L (T = 1.60) and 0.301 L (T = 2.28) "
-                                       "(2026-12-22); the experiments' mutual scatter supports ~0.1 L")
+@pytest.mark.xfail(strict=True, raises=AssertionError,
+                   reason="known gap: measured lead 0.258 L (T = 1.60) and 0.301 L (T = 2.28) "
+                          "(2026-12-22); the experiments' mutual scatter supports ~0.1 L")
 def test_dambreak_front_within_the_experiments_scatter_martin_moyce(tmp_path_factory):
     T, lead = martin_moyce_leads(tmp_path_factory)
     g = 9.81

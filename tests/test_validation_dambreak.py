@@ -115,9 +115,10 @@ def test_dambreak_front_not_behind_the_experiments(dambreak):
     assert not bad, "; ".join(bad)
 
 
-@pytest.mark.xfail(strict=True, reason="known gap: measured largest lead 0.248 L (dp 0.04, to 0.3 s) and "
-                                       "0.315 L (dp 0.02, to 0.56 s) (2026-12-22); the experiments' "
-                                       "mutual scatter supports 0.09 L / 0.12 L")
+@pytest.mark.xfail(strict=True, raises=AssertionError,
+                   reason="known gap: measured largest lead 0.248 L (dp 0.04, to 0.3 s) and "
+                          "0.315 L (dp 0.02, to 0.56 s) (2026-12-22); the experiments' "
+                          "mutual scatter supports 0.09 L / 0.12 L")
 def test_dambreak_front_within_the_experiments_scatter(dambreak):
     tmax, r = dambreak
     scatter = experiment_scatter(tmax)

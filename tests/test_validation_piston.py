@@ -114,9 +114,10 @@ def test_piston_case_mass_and_pairing(piston):
     assert r["pairing"] <= 2.5e-4
 
 
-@pytest.mark.xfail(strict=True, reason="known gap: measured 0.900-0.913 rho0 cs0 v at dp 0.02, "
-                                       "0.898-0.926 at dp 0.01 (2026-12-22); the Tait simple wave "
-                                       "supports 1.005 rho0 cs0 v, band 1 %")
+@pytest.mark.xfail(strict=True, raises=AssertionError,
+                   reason="known gap: measured 0.900-0.913 rho0 cs0 v at dp 0.02, "
+                          "0.898-0.926 at dp 0.01 (2026-12-22); the Tait simple wave "
+                          "supports 1.005 rho0 cs0 v, band 1 %")
 def test_piston_pressure_jump_is_rho0_cs0_v(piston):
     _, r = piston
     for x, level in r["levels"].items():
