@@ -131,7 +131,7 @@ class KernelConstants:
         return [f"  {n}={float(v):.7g}" for n, v in names]
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def wendland_wab(rr2: float, h: float, awen: float) -> float:
     r"""Wendland C2 kernel :math:`W=\alpha_D(1-\tfrac q2)^4(2q+1)`, :math:`q=r/h` (GetKernelWendland_Wab)."""
     qq = math.sqrt(rr2) / h
@@ -141,7 +141,7 @@ def wendland_wab(rr2: float, h: float, awen: float) -> float:
     return awen * wqq * wqq2 * wqq2
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def wendland_fac(rr2: float, h: float, bwenh: float) -> float:
     r"""Wendland C2 gradient factor :math:`F=\frac1r\frac{dW}{dr}=\beta_D(1-\tfrac q2)^3`
     (GetKernelWendland_Fac)."""
@@ -150,7 +150,7 @@ def wendland_fac(rr2: float, h: float, bwenh: float) -> float:
     return bwenh * wqq1 * wqq1 * wqq1
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def cubic_wab(rr2: float, h: float, a2: float, a24: float) -> float:
     r"""Cubic spline :math:`W=\alpha_D(1-\tfrac32q^2+\tfrac34q^3)` for :math:`r\le h`,
     :math:`\tfrac14\alpha_D(2-q)^3` for :math:`h<r\le2h` (GetKernelCubic_Wab)."""
@@ -162,7 +162,7 @@ def cubic_wab(rr2: float, h: float, a2: float, a24: float) -> float:
     return a2 * (_ONE + (_C075 * qq - _C15) * qq * qq)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def cubic_fac(rr2: float, h: float, c1: float, d1: float, c2: float) -> float:
     r"""Cubic spline gradient factor :math:`F=A(-3q+\tfrac94q^2)/r` for :math:`r\le h`,
     :math:`-\tfrac34A(2-q)^2/r` beyond (GetKernelCubic_Fac; ``c1=-3A, d1=9A/4, c2=-3A/4``)."""
@@ -174,7 +174,7 @@ def cubic_fac(rr2: float, h: float, c1: float, d1: float, c2: float) -> float:
     return (c1 * qq + d1 * qq * qq) / rad
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def kernel_fac(rr2: float, kernel: int, h: float, bwenh: float, c1: float, d1: float, c2: float) -> float:
     r""":math:`F=\frac1r\frac{dW}{dr}` of ``kernel`` (:data:`KERNEL_WENDLAND`: :func:`wendland_fac`, else
     :func:`cubic_fac`); a constant ``kernel`` compiles the other branch out."""
@@ -183,7 +183,7 @@ def kernel_fac(rr2: float, kernel: int, h: float, bwenh: float, c1: float, d1: f
     return cubic_fac(rr2, h, c1, d1, c2)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def cubic_tensil(rr2: float, h: float, a2: float, a24: float, od_wdeltap: float,
                  prs1: float, rho1: float, prs2: float, rho2: float) -> float:
     r"""Tensile correction of the cubic kernel (GetKernelCubic_Tensil, solver-numerics §1.3):

@@ -14,8 +14,8 @@ term of Lo & Shao (:func:`laminar_coef`). Where the users differ, the difference
 ``hmu``, the length in :math:`\mu_{ab}`, is h in the solver and 2h in the post tools (only 2h
 reproduces the real ComputeForces 5.4 results of the fixtures, :mod:`dsph.toolinteraction`).
 
-All arguments and results are float32 as in DualSPHysics; the functions inline into the pair
-loops.
+All arguments and results are float32 as in DualSPHysics. The functions are small and compiled
+once each; LLVM inlines them into the pair loops, where the options are constants.
 """
 from __future__ import annotations
 
@@ -25,7 +25,7 @@ from numba import njit
 from dsph.kernels import KERNEL_CUBIC, cubic_tensil
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def pressure_coef(pra, prb, rhoa, rhob, rr2, kernel, h, a2, a24, od_wdeltap):
     r""":math:`\frac{p_a+p_b}{\rho_a\rho_b} + T_{ab}` (solver-numerics §2.3); :math:`T_{ab}` (cubic spline
     only, Monaghan 2000) from the kernel constants ``a2``, ``a24`` and :math:`1/W(\Delta p)`."""
@@ -35,7 +35,7 @@ def pressure_coef(pra, prb, rhoa, rhob, rr2, kernel, h, a2, a24, od_wdeltap):
     return prs
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def artificial_coef(dot, dot_rr2, rhoa, rhob, alpha, cs0, hmu, massb):
     r"""Monaghan (1992) artificial viscosity, returned as :math:`c_v = m_b\Pi_{ab}`.
 
@@ -55,7 +55,7 @@ def artificial_coef(dot, dot_rr2, rhoa, rhob, alpha, cs0, hmu, massb):
     return np.float32(0.0)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def laminar_coef(rr2, eta2, rhoa, rhob, nu, dot3, massb):
     r"""Lo & Shao (2002) laminar viscosity coefficient (solver-numerics §2.5).
 
@@ -69,7 +69,7 @@ def laminar_coef(rr2, eta2, rhoa, rhob, nu, dot3, massb):
     return massb * temp * dot3
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def momentum_coefs(pra, prb, rhoa, rhob, massb, rr2, dot, dot_rr2, alpha, cs0, hmu, artificial, kernel, h,
                    a2, a24, od_wdeltap):
     r"""``(c_p, c_v)`` of the pair: :math:`\mathbf a_a \mathrel{+}= c_p\nabla_aW_{ab} - c_v\nabla_aW_{ab}`

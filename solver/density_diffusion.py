@@ -9,7 +9,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def molteni(rhoa: np.float32, rhob: np.float32, massb: np.float32, dot3: np.float32, rr2: np.float32,
             eta2: np.float32, ddtkh_cs0: np.float32) -> np.float32:
     """Molteni & Colagrossi (2009) term (DDT=1), added to :math:`\\dot\\rho_a`.
@@ -21,7 +21,7 @@ def molteni(rhoa: np.float32, rhob: np.float32, massb: np.float32, dot3: np.floa
     return visc_densi * dot3 * massb
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def fourtakas(rhoa: np.float32, rhob: np.float32, massb: np.float32, dot3: np.float32, rr2: np.float32,
               eta2: np.float32, ddtkh_cs0: np.float32, drz: np.float32, ddtgz: np.float32,
               rho0: np.float32, inv_gamma: np.float32, root: tuple, series: bool) -> np.float32:

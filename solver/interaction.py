@@ -89,7 +89,7 @@ def pack_constants(*, h: float, kernel: int, dim3: bool, cs0: float, visco: floa
     return c
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def kernel_fac(rr2, cte, kernel):
     """:math:`F=\\frac1r\\frac{dW}{dr}` of the chosen kernel from the packed constants
     (:func:`dsph.kernels.kernel_fac`; KB is bwenh for Wendland, KB, KC, KD are c1, d1, c2 for the
@@ -170,7 +170,7 @@ def pack_pairdata(n, pos, vel, rho, press, ptype, mass, tau, sps, pk):
             tu[p, k] = 0.0
 
 
-@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _candidate(b, b1, pax, pay, paz, px, py, pz, fourh2, dim3):
     """``(r_ab, r^2, inside)`` of candidate b in float32; outside the support (or past the strip end
     ``b1``) ``r = 0`` and ``r^2 = 4h^2``, which makes every pair term exactly zero."""
@@ -326,14 +326,14 @@ def _pair_sums(b0, b1, pax, pay, paz, vax, vay, vaz, rhoa, pra, pk, cte, acc, ta
             gxx, gxy, gxz, gyy, gyz, gzz)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def strip_reach(cte):
     """Half-width in x of the candidate range of a strip: 2h, widened by 1e-5 so that no pair the
     float32 support test keeps is trimmed."""
     return np.sqrt(np.float64(cte[C_FOURH2])) * 1.00001
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def trimmed_strip(begin, c0, c1, px, qx, reach):
     """Particle range of the cells ``c0..c1`` of one row (each cell sorted by x,
     :func:`solver.neighbours.sort_cells_by_x`) without the particles of the first cell left of
@@ -411,16 +411,19 @@ def make_passes(dim3: bool, kernel: int, visco_kind: int, ddt: int, floating: bo
     """
     key = (bool(dim3), int(kernel), int(visco_kind), int(ddt), bool(floating), int(shift), bool(periodic),
            bool(ddt_series) and ddt in (2, 3))
+    bkey = (bool(dim3), int(kernel), bool(floating), bool(periodic))
     if key not in _PASS_CACHE:
-        _PASS_CACHE[key] = _build_passes(*key)
-    return _PASS_CACHE[key]
+        _PASS_CACHE[key] = _build_fluid_pass(*key)
+    if bkey not in _PASS_CACHE:
+        _PASS_CACHE[bkey] = _build_bound_pass(*bkey)
+    return _PASS_CACHE[key], _PASS_CACHE[bkey]
 
 
 #: ``(shifts, mapmin, scell)`` of a run without periodic images.
 NO_IMAGES = (np.zeros((1, 3)), np.zeros(3), 1.0)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def near_cells(px, py, pz, mapmin, scell, ncx, ncy, ncz, dim3):
     """Clipped cell ranges (x0, x1, y0, y1, z0, z1) around the point (px, py, pz) (an image)."""
     cx = int(np.floor((px - mapmin[0]) / scell))
@@ -429,7 +432,7 @@ def near_cells(px, py, pz, mapmin, scell, ncx, ncy, ncz, dim3):
     return cell_ranges(cx, cy, cz, ncx, ncy, ncz, dim3)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def cell_ranges(cx, cy, cz, ncx, ncy, ncz, dim3):
     """The 3x3(x3) cells around cell (cx, cy, cz), clipped to the grid: (x0, x1, y0, y1, z0, z1)."""
     return (max(cx - 1, 0), min(cx + 1, ncx - 1), max(cy - 1, 0) if dim3 else 0,
@@ -500,7 +503,7 @@ def bound_particle(a, pk, cella, beginf, ncx, ncy, ncz, cte, shifts, mapmin, sce
     return acc[3], bits_f32(acc[5])
 
 
-def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift, periodic, ddt_series):
+def _build_fluid_pass(dim3, kernel, visco_kind, ddt, floating, shift, periodic, ddt_series):
     @njit(cache=True, parallel=True, error_model="numpy", fastmath=FASTMATH)
     def fluid_pass(npb, npt, pk, cell, beginb, beginf, ncx, ncy, ncz, cte, ace, ar, viscdt, shiftacc,
                    gradvel, shifts, mapmin, scell):
@@ -519,14 +522,20 @@ def _build_passes(dim3, kernel, visco_kind, ddt, floating, shift, periodic, ddt_
                 for k in range(4):
                     shiftacc[a, k] = r[6][k]
 
+    return fluid_pass
+
+
+def _build_bound_pass(dim3, kernel, floating, periodic):
+    """The bound pass: continuity and viscous dt only, so the viscosity, DDT and shifting options
+    do not enter it (one compiled bound pass serves every variant of the fluid pass)."""
     @njit(cache=True, parallel=True, error_model="numpy", fastmath=FASTMATH)
     def bound_pass(npb, pk, cell, beginf, ncx, ncy, ncz, cte, ar, viscdt, shifts, mapmin, scell):
         for a in prange(npb):
             ar[a], viscdt[a] = bound_particle(a, pk, cell[a], beginf, ncx, ncy, ncz, cte, shifts, mapmin,
-                                              scell, dim3, kernel, visco_kind, ddt, ddt_series, floating,
-                                              shift, periodic)
+                                              scell, dim3, kernel, VISCO_ARTIFICIAL, 0, False, floating, 0,
+                                              periodic)
 
-    return fluid_pass, bound_pass
+    return bound_pass
 
 
 def interact_state(passes, pk, st, npb: int, npt: int, grid, cte: np.ndarray, sps: bool = False,

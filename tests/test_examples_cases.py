@@ -16,16 +16,13 @@ import pandas as pd
 import pytest
 from lxml import etree
 
-from conftest import EXAMPLES, FIXTURES, REPO
+from conftest import EXAMPLES, FIXTURES
+from gencase.cli import main as gencase_main
+from solver.cli import main as solver_main
 
 sys.path.insert(0, str(EXAMPLES))
 from common import casedata  # noqa: E402
 
-BIN = Path(sys.executable).parent  # the console scripts of the environment running the tests
-needs_gencase = pytest.mark.skipif(not (REPO / "gencase" / "cli.py").exists(),
-                                   reason="gencase/cli.py not written yet")
-needs_solver = pytest.mark.skipif(not (REPO / "solver" / "cli.py").exists(),
-                                  reason="solver/cli.py not written yet")
 
 # Def file, study-variable values that rebuild the fixture case, fixture folder, dp
 SMALL_TANK = ["tankL=1", "depth=0.3", "tankH=0.5", "gap0=0.05", "constantsdef.coefh=1.0",
@@ -47,9 +44,25 @@ def setvars(src: Path, dst: Path, values: list[str]) -> None:
 
 
 def gencase(def_xml: Path, out: Path, dp: float) -> None:
-    r = subprocess.run([str(BIN / "gencase"), str(def_xml.with_suffix("")), str(out / "Case"), f"-dp:{dp}"],
-                       capture_output=True, text=True, timeout=300)
-    assert r.returncode == 0, r.stdout[-2000:] + r.stderr
+    """GenCase in-process (its console script is tested in test_gencase_errors)."""
+    assert gencase_main([str(def_xml.with_suffix("")), str(out / "Case"), f"-dp:{dp}"]) == 0
+
+
+@pytest.fixture(scope="module")
+def study_case(tmp_path_factory):
+    """The folder of a study Def file generated at a coarse dp, made once per (Def file, dp) for the
+    tests of this module that read it (cases are not run in place: runs get their own folder)."""
+    made: dict[tuple[str, float], Path] = {}
+
+    def get(def_file: str, dp: float) -> Path:
+        if (def_file, dp) not in made:
+            src = EXAMPLES / def_file
+            d = tmp_path_factory.mktemp(src.parent.name)
+            (d / src.name).write_bytes(src.read_bytes())
+            gencase(d / src.name, d, dp)
+            made[def_file, dp] = d
+        return made[def_file, dp]
+    return get
 
 
 def summary(case_xml: Path) -> dict:
@@ -71,7 +84,6 @@ def test_setvars_rejects_unknown_names(tmp_path):
     assert not (tmp_path / "x.xml").exists()
 
 
-@needs_gencase
 @pytest.mark.parametrize("def_file, values, fixture, dp", AS_FIXTURE, ids=[a[2] for a in AS_FIXTURE])
 def test_def_file_rebuilds_the_real_gencase_fixture(def_file, values, fixture, dp, tmp_path):
     setvars(EXAMPLES / def_file, tmp_path / "Def.xml", values)
@@ -90,16 +102,12 @@ STUDY = [("01_cylinder_entry_2d/CylinderEntry2D_Def.xml", 0.05, 0.4 / 5),
          ("05_dambreak_2d/DambreakVal2D_Def.xml", 0.1, 1.0)]
 
 
-@needs_gencase
 @pytest.mark.parametrize("def_file, dp, tmax", STUDY, ids=[Path(s[0]).parent.name for s in STUDY])
-def test_study_def_files_at_coarse_dp(def_file, dp, tmax, tmp_path):
-    src = EXAMPLES / def_file
-    dst = tmp_path / src.name
-    dst.write_bytes(src.read_bytes())
-    gencase(dst, tmp_path, dp)
-    p = casedata.read_case_xml(tmp_path / "Case.xml")
+def test_study_def_files_at_coarse_dp(def_file, dp, tmax, study_case):
+    case = study_case(def_file, dp)
+    p = casedata.read_case_xml(case / "Case.xml")
     assert p["dp"] == dp and p["data2d"] == (0.0 if "3d" in def_file else 1.0)
-    tree = etree.parse(str(tmp_path / "Case.xml"), etree.XMLParser(resolve_entities=False, no_network=True))
+    tree = etree.parse(str(case / "Case.xml"), etree.XMLParser(resolve_entities=False, no_network=True))
     params = {e.get("key"): e.get("value") for e in tree.iterfind(".//execution/parameters/parameter")}
     # the brief's times: entry until 0.3 m below the surface from 0.1 m above it at 5 m/s, ...
     assert float(params["TimeMax"]) == pytest.approx(tmax, rel=1e-6)
@@ -111,36 +119,24 @@ def test_study_def_files_at_coarse_dp(def_file, dp, tmax, tmp_path):
         assert float(params["TimeOut"]) == pytest.approx(tmax / 20, rel=1e-6)
         for var in ("vEntry", "gap0", "tankL", "depth"):
             assert var in p
-    s = summary(tmp_path / "Case.xml")
+    s = summary(case / "Case.xml")
     assert s["fluid"] > 0 and s["fixed"] > 0
 
 
-@needs_gencase
-@needs_solver
 @pytest.mark.parametrize("def_file, dp, tmax", STUDY, ids=[Path(s[0]).parent.name for s in STUDY])
-def test_a_few_solver_steps(def_file, dp, tmax, tmp_path):
-    src = EXAMPLES / def_file
-    dst = tmp_path / src.name
-    dst.write_bytes(src.read_bytes())
-    gencase(dst, tmp_path, dp)
-    r = subprocess.run([str(BIN / "dualsphysics"), str(tmp_path / "Case"), str(tmp_path), "-nsteps:3"],
-                       capture_output=True, text=True, timeout=600)
-    assert r.returncode == 0, r.stdout[-2000:] + r.stderr
+def test_a_few_solver_steps(def_file, dp, tmax, tmp_path, study_case):
+    """Every example runs (in-process: the console script is tested in test_solver_cli)."""
+    case = study_case(def_file, dp)
+    assert solver_main([str(case / "Case"), str(tmp_path), "-nsteps:3"]) == 0
     assert (tmp_path / "data" / "Part_0000.bi4").is_file() and (tmp_path / "Run.out").is_file()
     assert "Finished execution (code=0)." in (tmp_path / "Run.out").read_text()
 
 
-@needs_gencase
-@needs_solver
-@pytest.mark.xfail(not (REPO / "solver" / "gauges.py").exists(), strict=False,
-                   reason="the solver has no in-run gauges yet (solver/gauges.py)")
 def test_force_gauge_at_every_step(tmp_path):
     src = EXAMPLES / "01_cylinder_entry_2d" / "CylinderEntry2D_Def.xml"
     setvars(src, tmp_path / src.name, [])
     gencase(tmp_path / src.name, tmp_path, 0.02)
-    r = subprocess.run([str(BIN / "dualsphysics"), str(tmp_path / "Case"), str(tmp_path), "-nsteps:5"],
-                       capture_output=True, text=True, timeout=600)
-    assert r.returncode == 0, r.stdout[-2000:] + r.stderr
+    assert solver_main([str(tmp_path / "Case"), str(tmp_path), "-nsteps:5"]) == 0
     text = (tmp_path / "GaugesForce_Cylinder.csv").read_text().splitlines()
     # gauges.md: header with the magnitude first, one row per step, "0.000000;0;0;0;0" before contact
     assert text[0] == "time [s];force [N];forcex [N];forcey [N];forcez [N]"
@@ -148,7 +144,6 @@ def test_force_gauge_at_every_step(tmp_path):
     assert all(line.endswith(";0;0;0;0") for line in text[1:])  # bottom 0.1 m > 2h = 0.068 m away
 
 
-@needs_gencase
 def test_3d_cylinder_mid_section_and_its_cs(tmp_path):
     """The mid-section is the cylinder's particle rows at least 2h from both end rows (dp 0.05:
     2h = 0.208 m, 11 rows 0.05 m apart over 0.5 m: the middle one, 0.25 m from each end, is in, its
@@ -192,13 +187,10 @@ def test_3d_cylinder_mid_section_and_its_cs(tmp_path):
     assert (s["mean_dev_cw"] < 1e-4).all()
 
 
-@needs_gencase
-def test_3d_cylinder_shorter_than_4h_has_no_mid_section(tmp_path):
-    src = EXAMPLES / "04_cylinder_entry_3d" / "CylinderEntry3D_Def.xml"
-    (tmp_path / src.name).write_bytes(src.read_bytes())
-    gencase(tmp_path / src.name, tmp_path, 0.1)
+def test_3d_cylinder_shorter_than_4h_has_no_mid_section(study_case):
+    case = study_case("04_cylinder_entry_3d/CylinderEntry3D_Def.xml", 0.1)
     r = subprocess.run([sys.executable, str(EXAMPLES / "04_cylinder_entry_3d" / "post.py"), "midband",
-                        str(tmp_path)], capture_output=True, text=True, timeout=120)
+                        str(case)], capture_output=True, text=True, timeout=120)
     assert r.returncode == 1 and "Traceback" not in r.stderr
     assert r.stderr.strip().endswith("it has no mid-section") and "Case.bi4" in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1

@@ -21,9 +21,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from conftest import CASES as DEF_CASES
 from conftest import EXAMPLES, FIXTURES, REFDATA, REPO
 from dsph.casexml import read_casexml
 from dsph.files import read_float_info, read_part
+from floatinginfo.cli import main as floatinginfo_main
+from gencase.cli import main as gencase_main
+from solver.cli import main as solver_main
 
 BIN = Path(sys.executable).parent
 # the console scripts import the packages from the checkout (as in test_examples_cases.py)
@@ -57,14 +61,15 @@ def refused(r: subprocess.CompletedProcess, prog: str, *words: str) -> str:
 
 
 def build(def_xml: Path, out: Path, *opts) -> Path:
-    """gencase into ``out/Case``; returns the case path (without extension)."""
-    ok(tool("gencase", def_xml.with_suffix(""), out / "Case", *opts))
+    """gencase into ``out/Case`` (in-process); returns the case path (without extension)."""
+    assert gencase_main([str(def_xml.with_suffix("")), str(out / "Case"), *map(str, opts)]) == 0
     return out / "Case"
 
 
 def simulate(case: Path, *opts) -> Path:
-    """dualsphysics on one thread (results do not depend on the thread count); returns the run folder."""
-    ok(tool("dualsphysics", case, case.parent, "-ompthreads:1", *opts))
+    """dualsphysics on one thread, in-process (results do not depend on the thread count); returns the
+    run folder."""
+    assert solver_main([str(case), str(case.parent), "-ompthreads:1", *map(str, opts)]) == 0
     return case.parent
 
 
@@ -80,7 +85,8 @@ def variant(src: Path, dst: Path, *edits: tuple[str, str]) -> Path:
 
 def floating_csv(run: Path, *opts) -> pd.DataFrame:
     """floatinginfo's CSV of body mk 60, columns without units (``center.z``, ``penetration``...)."""
-    ok(tool("floatinginfo", "-dirdata", run / "data", "-savemotion:0", *opts, "-savedata", run / "csv" / "F"))
+    assert floatinginfo_main(["-dirdata", str(run / "data"), "-savemotion:0", *map(str, opts), "-savedata",
+                              str(run / "csv" / "F")]) == 0
     df = pd.read_csv(run / "csv" / f"F_mk{MK}.csv", sep=";")
     df.columns = [re.sub(r" \[.*\]$", "", c.strip()) for c in df.columns]
     return df
@@ -189,7 +195,7 @@ def greenhow_runs(tmp_path_factory) -> dict[str, pd.DataFrame]:
     0.5) and NB (1.0), at GREENHOW_DP up to t* = 1.5 past the contact: floatinginfo's CSV with
     ``-penetration -nondim:D`` (lowest body particle below the top fluid layer, t* from its
     crossing)."""
-    src = REPO.parent / "shared" / "cases" / "CaseCylinderFall2D_Def.xml"
+    src = DEF_CASES / "CaseCylinderFall2D_Def.xml"
     out = {}
     for name, weight in (("HB", "0.5"), ("NB", "1.0")):
         d = tmp_path_factory.mktemp(f"greenhow_{name}")
@@ -283,15 +289,16 @@ def test_half_density_box_floats_half_submerged_without_drift(box_run):
     assert np.abs(pitch).max() < 1e-4
 
 
-def test_floating_run_does_not_depend_on_the_thread_count(box_run, tmp_path):
+def test_floating_run_does_not_depend_on_the_thread_count(box_run, tmp_path, thread_counts):
     """The box in water on 2 threads: PartFloatInfo records (forces summed over the body, fluid
     around it) and Part files bit-identical to the 1-thread run over 0.1 s (house rule: fixed
-    summation order)."""
+    summation order).  Both runs are in this process, so they run the same compiled code (a
+    freshly compiled and a cache-loaded numba build may differ in float32 rounding)."""
     for ext in ("xml", "bi4"):
         (tmp_path / f"Case.{ext}").write_bytes((box_run / f"Case.{ext}").read_bytes())
-    ok(tool("dualsphysics", tmp_path / "Case", tmp_path, "-ompthreads:2", "-tmax:0.1"))
-    if (os.cpu_count() or 1) >= 2 and "NUMBA_NUM_THREADS" not in os.environ:
-        assert "(Threads:2)" in (tmp_path / "Run.out").read_text()
+    assert solver_main([str(tmp_path / "Case"), str(tmp_path), "-ompthreads:2", "-tmax:0.1"]) == 0
+    assert "(Threads:2)" in (tmp_path / "Run.out").read_text()
+    assert 2 in thread_counts
     one = read_float_info(box_run / "data" / "PartFloatInfo.ibi4").parts
     two = read_float_info(tmp_path / "data" / "PartFloatInfo.ibi4").parts
     assert len(two) == 6
@@ -441,7 +448,7 @@ def test_study_cylinder_rasterised_as_the_real_gencase(tmp_path, dp, n_all, n_bo
     """shared/cases/CaseCylinderFall2D_Def.xml: particles (body) of the real GenCase runs in
     perf-reference.md (11 422 (137) at dp 0.01, 42 976 (421) at dp 0.005); the body mass
     follows the count (n dp^2 500 kg/m: 6.85 and 5.26 kg/m, not 4.75)."""
-    case = build(REPO.parent / "shared" / "cases" / "CaseCylinderFall2D_Def.xml", tmp_path, f"-dp:{dp}")
+    case = build(DEF_CASES / "CaseCylinderFall2D_Def.xml", tmp_path, f"-dp:{dp}")
     b = body(case.with_suffix(".xml"))
     assert (read_casexml(case.with_suffix(".xml")).np, b.count) == (n_all, n_body)
     assert b.floating.massbody == pytest.approx(n_body * dp ** 2 * 500, rel=1e-9)

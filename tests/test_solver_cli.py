@@ -22,9 +22,10 @@ def dambreak(tmp_path):
 def test_short_run_writes_every_output(dambreak, capsys):
     out = dambreak / "out"
     assert main([str(dambreak / "Case"), str(out), "-nsteps:12", "-tout:0.0005", "-ompthreads:1",
-                 "-symplectic", "-ddt:1", "-viscoart:0.05", "-saveposdouble:1"]) == 0
+                 "-symplectic", "-ddtvalue:0.05", "-viscoart:0.05", "-saveposdouble:1"]) == 0
     text = (out / "Run.out").read_text()
-    for needle in ('StepAlgorithm="Symplectic"', "Visco=0.05", "DensityDiffusion=\"Molteni",
+    # option overrides reach the run (the DDT kind stays the case's: its pass variant is the suite's)
+    for needle in ('StepAlgorithm="Symplectic"', "Visco=0.05", "DensityDiffusionValue=0.05",
                    "Cs0=", "DtIni=", "Compile/cache-load time", "Finished execution (code=0)."):
         assert needle in text, needle
     assert "Finished execution (code=0)." in capsys.readouterr().out   # Run.out is echoed

@@ -75,8 +75,10 @@ def _run(tmp, name, coefh: str, cells: int = 0):
     return df["vt_r"].to_numpy(), df["cs"].to_numpy() / (cells * DP if cells else 1.0), p
 
 
+@pytest.mark.slow   # 3-D runs to vt/r = 1 (about a minute cold); the default suite runs the 3-D code in
+#                    examples/04's steps and the 3-D pair terms in test_solver_terms
 @pytest.mark.parametrize("coefh, cells, ratio_tol, late", [
-    ("1.2", 8, 0.05, (2.0, 6.0)), pytest.param("1.4696938", 9, 0.10, (7.0, 12.0), marks=pytest.mark.slow)])
+    ("1.2", 8, 0.05, (2.0, 6.0)), ("1.4696938", 9, 0.10, (7.0, 12.0))])
 def test_periodic_strip_has_the_2d_force(tmp_path, coefh, cells, ratio_tol, late):
     """coefh is the 2-D one; the strip gets the same h (checked) and the curves must agree; both
     mean C_S over 0.6 <= vt/r <= 1 lie in ``late`` (the plateau that grows with h/r)."""

@@ -202,7 +202,9 @@ def test_one_symplectic_step_three_particles(tmp_path):
     ptype = rc.read_casexml(str(case) + ".xml").type_of_ids(c0.idp)
     rho = np.where(ptype == FLUID, np.where(c0.vel[:, 0] > 0, 1003.0, 998.0), 1000.0).astype(np.float32)
     write_case_bi4(bi4, c0.head, c0.idp, c0.pos, c0.vel, rho)
-    assert rc.solve(case, tmp_path / "out", "-nsteps:1") == 0
+    # -ddt:2 changes nothing here: the boundary particle is within 2h of both fluid particles, which
+    # switches DDT 2 off for them (the cancellation rule of §2.7), and it runs the suite's main pass.
+    assert rc.solve(case, tmp_path / "out", "-nsteps:1", "-ddt:2") == 0
     new = read_part(tmp_path / "out" / "data" / "Part_0001.bi4")
     k = rc.constants(case)
     dt, alpha, g = 1e-4, 0.1, np.array(k.gravity)

@@ -62,8 +62,11 @@
             <parameter key="ViscoTreatment" value="3" comment="laminar" />
             <parameter key="Visco" value="1e-6" units_comment="m^2/s" />
             <parameter key="ViscoBoundFactor" value="1" />
-            <parameter key="DensityDT" value="0" />
-            <parameter key="Shifting" value="0" />
+            <parameter key="DensityDT" value="2" comment="Fourtakas (cancelled next to the DBC walls)" />
+            <parameter key="DensityDTvalue" value="0.1" />
+            <parameter key="Shifting" value="3" comment="full: the numerics of the Taylor-Green case, so the two share one compiled variant" />
+            <parameter key="ShiftCoef" value="-2" />
+            <parameter key="ShiftTFS" value="0" comment="no free surface" />
             <parameter key="XPeriodicIncY" value="0" />
             <parameter key="XPeriodicIncZ" value="0" />
             <parameter key="TimeMax" value="1.0" units_comment="s" />
