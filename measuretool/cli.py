@@ -20,10 +20,11 @@ import numpy as np
 from dsph import vtkio
 from dsph.cells import build_cell_list
 from dsph.eos import tait_pressure
-from dsph.errors import DsphError, cli_entry
+from dsph.errors import DsphError
 from dsph.files import read_part
 from dsph.kernels import KernelConstants
-from dsph.toolargs import CommonOptions, Option, parse_plus_minus, tool_main
+from dsph.toolargs import CommonOptions, Option, parse_plus_minus
+from dsph.toolentry import tool_entry
 from dsph.tooloptions import (ToolOption, common_rows, filter_rows, input_rows, interaction_rows,
                               kernel_sum_rows, set_number, set_path, table, vars_row)
 from dsph.tooldata import DataSource
@@ -264,10 +265,8 @@ def run(cfg: Config) -> None:
         print(f"SaveCSV> {c.path}")
 
 
-@cli_entry(PROG)
-def main(argv: list[str]) -> int:
-    """Entry point of ``measuretool`` (console script and ``python -m measuretool``)."""
-    return tool_main(argv, OPTIONS.help(), lambda a: run(parse_args(a)))
+#: Entry point of ``measuretool`` (console script and ``python -m measuretool``).
+main = tool_entry(OPTIONS, parse_args, run)
 
 
 if __name__ == "__main__":

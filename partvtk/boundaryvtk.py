@@ -78,11 +78,12 @@ from vtk.util import numpy_support
 from dsph import vtkio
 from dsph.casexml import read_casexml
 from dsph.constants import BLOCK_KINDS
-from dsph.errors import DsphError, cli_entry
+from dsph.errors import DsphError
 from dsph.files import (FloatInfo, MotionRef, PartHead, read_float_info, read_motion_ref,
                         read_part_head)
 from dsph.rigidfit import fit_rigid_motion
-from dsph.toolargs import CommonOptions, Option, tool_main
+from dsph.toolargs import CommonOptions, Option
+from dsph.toolentry import tool_entry
 from dsph.toolselect import TYPE_GROUPS
 from dsph.tooloptions import ToolOption, common_rows, filter_rows, input_rows, set_path, table, the_config
 
@@ -424,36 +425,42 @@ def read_motion(folder: Path) -> MotionData:
     return MotionData(folder, head, mref, finfo, times)
 
 
+#: The solver's body files -motiondata reads: what each gives, what a body missing from it lacks,
+#: the bodies it is written for, whether the body needs a PART record in it (its first centre).
+_BODY_FILES = {
+    "PartMotionRef.ibi4": ("reference positions", "reference particles", "moving and floating bodies", False),
+    "PartFloatInfo.ibi4": ("centre", "record", "floating bodies", True),
+}
+
+
+def _body_index(md: MotionData, name: str, data: MotionRef | FloatInfo | None, mk: int, kind: str) -> int:
+    """Index of body ``mk`` among the bodies of file ``name`` (``mk_bound_first + mkbound``), or one
+    line naming what is missing: the file, the body or (PartFloatInfo) any PART record."""
+    gives, lacks, written_for, needs_part = _BODY_FILES[name]
+    if data is None:
+        raise DsphError(f"{gives} of the {kind} body mk {mk} not found (the solver writes this file for "
+                        f"{written_for})", file=md.folder / name)
+    mks = [int(m) + int(data.head.mk_bound_first) for m in data.head.mkbound]
+    if mk not in mks or (needs_part and not data.parts):
+        raise DsphError(f"no {lacks} of the {kind} body mk {mk} (the file has mk "
+                        f"{', '.join(map(str, mks)) or 'none'})", file=md.folder / name)
+    return mks.index(mk)
+
+
 def _body(md: MotionData, mk: int, kind: str) -> Body:
     """The reference particles (and centres) of body ``mk``, or one line naming what is missing."""
-    mp = md.folder / "PartMotionRef.ibi4"
-    if md.motion_ref is None:
-        raise DsphError(f"reference positions of the {kind} body mk {mk} not found (the solver writes "
-                        "this file for moving and floating bodies)", file=mp)
+    b = _body_index(md, "PartMotionRef.ibi4", md.motion_ref, mk, kind)
     h = md.motion_ref.head
-    mks = [int(m) + int(h.mk_bound_first) for m in h.mkbound]
-    if mk not in mks:
-        raise DsphError(f"no reference particles of the {kind} body mk {mk} (the file has mk "
-                        f"{', '.join(map(str, mks)) or 'none'})", file=mp)
-    b = mks.index(mk)
     file_kind = "moving" if b < int(h.mk_moving_count) else "floating"
     if file_kind != kind:
-        raise DsphError(f"mk {mk} is {kind} in the Mk blocks but {file_kind} in this file", file=mp)
+        raise DsphError(f"mk {mk} is {kind} in the Mk blocks but {file_kind} in this file",
+                        file=md.folder / "PartMotionRef.ibi4")
     nid = max(1, min(3, int(h.nid[b])))
     sl = slice(3 * b, 3 * b + nid)
     body = Body(mk, kind, np.asarray(h.ps, dtype=np.float64)[sl],
                 {int(p.cpart): np.asarray(p.posref, dtype=np.float64)[sl] for p in md.motion_ref.parts})
     if kind == "floating":
-        fp = md.folder / "PartFloatInfo.ibi4"
-        if md.float_info is None:
-            raise DsphError(f"centre of the floating body mk {mk} not found (the solver writes this file "
-                            "for floating bodies)", file=fp)
-        fh = md.float_info.head
-        fmks = [int(m) + int(fh.mk_bound_first) for m in fh.mkbound]
-        if mk not in fmks or not md.float_info.parts:
-            raise DsphError(f"no record of the floating body mk {mk} (the file has mk "
-                            f"{', '.join(map(str, fmks)) or 'none'})", file=fp)
-        k = fmks.index(mk)
+        k = _body_index(md, "PartFloatInfo.ibi4", md.float_info, mk, kind)
         body.centers = {int(p.cpart): np.asarray(p.center, dtype=np.float64)[k] for p in md.float_info.parts}
         body.center0 = np.asarray(md.float_info.parts[0].center, dtype=np.float64)[k]
     return body
@@ -577,10 +584,8 @@ def run(cfg: Config) -> None:
         print(f"SaveVTK> {path}  time:{md.times[c]:.6f}  shapes:{shapes.ncells}")
 
 
-@cli_entry(PROG)
-def main(argv: list[str]) -> int:
-    """Entry point of ``boundaryvtk`` (console script and ``python -m partvtk.boundaryvtk``)."""
-    return tool_main(argv, OPTIONS.help(), lambda a: run(parse_args(a)))
+#: Entry point of ``boundaryvtk`` (console script and ``python -m partvtk.boundaryvtk``).
+main = tool_entry(OPTIONS, parse_args, run)
 
 
 if __name__ == "__main__":

@@ -83,8 +83,9 @@ thread count.
 
 Not supported (refused with a one-line error): ``-onlyposfile``, ``-isovar`` of a variable other
 than ``mass``, ``-vars`` ``ace``/``vor``/user arrays, the PartVTK-only ``-filedata``, ``-onlyid``,
-``-onlyvel``. The grid sums are numba, parallel over the nodes (each node visits the particles of
-its 3x3(x3) cells of :mod:`dsph.cells` in cell order: results do not depend on the thread count).
+``-onlyvel``. The node and vertex sums are :mod:`dsph.pointsums` (MeasureTool's kernel sums: numba,
+parallel over the points, each visiting the particles of its 3x3(x3) cells of :mod:`dsph.cells` in
+cell order, so results do not depend on the thread count; in 2-D, distances in the x-z plane).
 """
 from __future__ import annotations
 
@@ -95,19 +96,20 @@ from pathlib import Path
 
 import numpy as np
 import vtk
-from numba import njit, prange
 from vtk.util import numpy_support
 
 from dsph import vtkio
 from dsph.casexml import read_casexml
-from dsph.cells import CellList, block_bounds, build_cell_list, cell_of_point, row_range
+from dsph.cells import CellList, build_cell_list
 from dsph.constants import TYPE_CODE
 from dsph.eos import tait_pressure
-from dsph.errors import DsphError, cli_entry
+from dsph.errors import DsphError
 from dsph.files import PartData, read_case_bi4, read_part
 from dsph.toolinteraction import InteractionOptions, interaction_kernel
-from dsph.kernels import KernelConstants, wendland_wab
-from dsph.toolargs import CommonOptions, Option, tool_main
+from dsph.kernels import KernelConstants
+from dsph.pointsums import node_sums, point_sums, shepard
+from dsph.toolargs import CommonOptions, Option
+from dsph.toolentry import tool_entry
 from dsph.tooloptions import (ToolOption, common_rows, filter_rows, input_rows, interaction_rows,
                               kernel_sum_rows, positive, set_number, set_path, table, vars_row)
 from dsph.tooldata import DataSource
@@ -262,87 +264,6 @@ def parse_args(argv: list[str]) -> Config:
 
 
 # ---------------------------------------------------------------------------------------------
-# Kernel sums (numba)
-
-
-@njit(cache=True, parallel=True)
-def _grid_mass(origin: np.ndarray, d: float, nn: np.ndarray, pos: np.ndarray, mvol: np.ndarray,
-               begin: np.ndarray, corigin: np.ndarray, csize: float, cncells: np.ndarray, dim: int,
-               h: np.float32, awen: np.float32, ks2: np.float32, out: np.ndarray) -> None:
-    """``out[n] = sum_b W(x_n - x_b) * mvol[b]`` at every node (x fastest, then y, then z).
-
-    ``pos`` and ``mvol`` (m_b * m_b / rho_b, float32) are in cell order, ``begin`` the cell table.
-    In 2-D ``nn[1] == 1`` and y is not used.
-    """
-    nx, ny = nn[0], nn[1]
-    total = out.shape[0]
-    for i in prange(total):
-        ix = i % nx
-        t = i // nx
-        iy = t % ny
-        iz = t // ny
-        px = origin[0] + ix * d
-        py = origin[1] + iy * d
-        pz = origin[2] + iz * d
-        cx, cy, cz = cell_of_point(px, py, pz, corigin, csize, cncells, dim)
-        x0, x1, y0, y1, z0, z1 = block_bounds(cx, cy, cz, cncells, 1)
-        acc = 0.0
-        for kz in range(z0, z1 + 1):
-            for ky in range(y0, y1 + 1):
-                start, stop = row_range(x0, x1, ky, kz, cncells, begin)
-                for j in range(start, stop):
-                    dx = np.float32(px - pos[j, 0])
-                    dz = np.float32(pz - pos[j, 2])
-                    rr2 = dx * dx + dz * dz
-                    if dim == 3:
-                        dy = np.float32(py - pos[j, 1])
-                        rr2 += dy * dy
-                    if rr2 <= ks2:
-                        acc += wendland_wab(rr2, h, awen) * mvol[j]
-        out[i] = acc
-
-
-@njit(cache=True, parallel=True)
-def _vertex_sums(points: np.ndarray, pos: np.ndarray, vol: np.ndarray, values: np.ndarray,
-                 begin: np.ndarray, corigin: np.ndarray, csize: float, cncells: np.ndarray, dim: int,
-                 h: np.float32, awen: np.float32, ks2: np.float32,
-                 kc: np.ndarray, sums: np.ndarray, nearest: np.ndarray) -> None:
-    """At every point: kernel sum ``kc``, raw sums ``sum_b values[b] W_b V_b`` and the (cell-order)
-    index of the nearest particle within the support (-1 if none; ties: the first in cell order)."""
-    nv = values.shape[1]
-    for i in prange(points.shape[0]):
-        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
-        cx, cy, cz = cell_of_point(px, py, pz, corigin, csize, cncells, dim)
-        x0, x1, y0, y1, z0, z1 = block_bounds(cx, cy, cz, cncells, 1)
-        k = 0.0
-        acc = np.zeros(nv)
-        best = np.float32(np.inf)
-        jbest = -1
-        for kz in range(z0, z1 + 1):
-            for ky in range(y0, y1 + 1):
-                start, stop = row_range(x0, x1, ky, kz, cncells, begin)
-                for j in range(start, stop):
-                    dx = np.float32(px - pos[j, 0])
-                    dz = np.float32(pz - pos[j, 2])
-                    rr2 = dx * dx + dz * dz
-                    if dim == 3:
-                        dy = np.float32(py - pos[j, 1])
-                        rr2 += dy * dy
-                    if rr2 <= ks2:
-                        wv = wendland_wab(rr2, h, awen) * vol[j]
-                        k += wv
-                        for v in range(nv):
-                            acc[v] += np.float64(values[j, v] * wv)
-                        if rr2 < best:
-                            best = rr2
-                            jbest = j
-        kc[i] = k
-        nearest[i] = jbest
-        for v in range(nv):
-            sums[i, v] = acc[v]
-
-
-# ---------------------------------------------------------------------------------------------
 # One PART
 
 
@@ -397,16 +318,10 @@ def make_grid(sel: Selection, d: float, support: float, limits: np.ndarray | Non
 
 
 def mass_field(sel: Selection, cells: CellList, grid: Grid, kernel: KernelConstants) -> np.ndarray:
-    """:math:`M = \\sum_b m_b W_b m_b/\\rho_b` at every node (float64, x fastest)."""
-    out = np.zeros(grid.nnodes)
-    if len(sel.pos) and grid.nnodes:
-        o = cells.order
-        c = cells.grid
-        mvol = (sel.mass * (sel.mass / sel.rhop)).astype(np.float32)
-        _grid_mass(grid.origin, grid.d, grid.shape, np.ascontiguousarray(sel.pos[o]),
-                   np.ascontiguousarray(mvol[o]), cells.begin, c.origin, c.size, c.ncells, c.dim,
-                   kernel.h, kernel.awen, kernel.kernel_size2, out)
-    return out
+    """:math:`M = \\sum_b m_b W_b m_b/\\rho_b` at every node (float64, x fastest): the kernel sum of
+    :mod:`dsph.pointsums` with the volume :math:`m_b^2/\\rho_b` (in 2-D, in the x-z plane)."""
+    mvol = sel.mass * (sel.mass / sel.rhop)
+    return node_sums(grid.origin, grid.d, grid.shape, cells, sel.pos, mvol, kernel)
 
 
 def _points_polydata(poly: vtk.vtkPolyData, dim: int, posy: float) -> np.ndarray:
@@ -463,20 +378,9 @@ def vertex_arrays(sel: Selection, cells: CellList, kernel: KernelConstants, poin
                "vol": sel.mass / sel.rhop}[k]
         cols.append(np.asarray(src, dtype=np.float32).reshape(len(sel.pos), VARIABLES[k].ncomp))
     values = (np.concatenate(cols, axis=1) if cols else np.zeros((len(sel.pos), 0), dtype=np.float32))
-    kc = np.zeros(n)
-    sums = np.zeros((n, values.shape[1]))
-    nearest = np.full(n, -1, dtype=np.int64)
-    if n and len(sel.pos):
-        o = cells.order
-        c = cells.grid
-        vol = (sel.mass / sel.rhop).astype(np.float32)
-        _vertex_sums(np.ascontiguousarray(points, dtype=np.float64), np.ascontiguousarray(sel.pos[o]),
-                     np.ascontiguousarray(vol[o]), np.ascontiguousarray(values[o], dtype=np.float32),
-                     cells.begin, c.origin, c.size, c.ncells, c.dim, kernel.h, kernel.awen,
-                     kernel.kernel_size2, kc, sums, nearest)
-        nearest = np.where(nearest >= 0, o[np.maximum(nearest, 0)], -1)
-    ok = kc >= kclimit
-    res = np.where(ok[:, None], sums / np.where(ok, kc, 1.0)[:, None], kcdummy if kcusedummy else sums)
+    kc, sums, nearest = point_sums(points, cells, sel.pos, sel.mass / sel.rhop, values, kernel, nearest=True,
+                                   plane=True)
+    res = shepard(kc, sums, kclimit, kcdummy, kcusedummy)
     out: dict[str, np.ndarray] = {}
     col = 0
     has = nearest >= 0
@@ -675,10 +579,8 @@ def run(cfg: Config) -> None:
         process_part(cfg, part, need_mk, dp_head)
 
 
-@cli_entry(PROG)
-def main(argv: list[str]) -> int:
-    """Entry point of ``isosurface`` (console script and ``python -m partvtk.isosurface``)."""
-    return tool_main(argv, OPTIONS.help(), lambda a: run(parse_args(a)))
+#: Entry point of ``isosurface`` (console script and ``python -m partvtk.isosurface``).
+main = tool_entry(OPTIONS, parse_args, run)
 
 
 if __name__ == "__main__":

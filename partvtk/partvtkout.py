@@ -57,10 +57,11 @@ import numpy as np
 
 from dsph import vtkio
 from dsph.atomic import write_text
-from dsph.errors import DsphError, cli_entry
+from dsph.errors import DsphError
 from dsph.files import (MOTIVE_MOVEMENT, MOTIVE_POSITION, MOTIVE_RHOP, PartOutPart, read_part_info,
                         read_part_out)
-from dsph.toolargs import CommonOptions, tool_main
+from dsph.toolargs import CommonOptions
+from dsph.toolentry import tool_entry
 from dsph.tooloptions import ToolOption, common_rows, input_rows, set_flag, set_path, table
 from dsph.tooldata import DataSource
 from partvtk import csvout
@@ -255,10 +256,8 @@ def run(cfg: Config) -> None:
         print(f"SaveCSV> {cfg.savecsv}  np:{len(sel['Idp'])}")
 
 
-@cli_entry(PROG)
-def main(argv: list[str]) -> int:
-    """Entry point of ``partvtkout`` (console script and ``python -m partvtk.partvtkout``)."""
-    return tool_main(argv, OPTIONS.help(), lambda a: run(parse_args(a)))
+#: Entry point of ``partvtkout`` (console script and ``python -m partvtk.partvtkout``).
+main = tool_entry(OPTIONS, parse_args, run)
 
 
 if __name__ == "__main__":

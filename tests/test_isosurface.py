@@ -28,7 +28,10 @@ import vtk
 from vtk.util.numpy_support import vtk_to_numpy
 
 from conftest import FIXTURES
+from dsph.cells import build_cell_list
 from dsph.files import read_case_bi4, read_part
+from dsph.kernels import KernelConstants
+from dsph.pointsums import node_sums, point_sums
 from dsph.vtkio import read_polydata
 from gencase.cli import main as gencase_main
 from partvtk.isosurface import main
@@ -288,6 +291,40 @@ def test_no_particle_selected_gives_an_empty_file(tmp_path):
                  "-saveiso", str(tmp_path / "E")]) == 0
     poly = read_polydata(tmp_path / "E_0000.vtk")
     assert poly.GetNumberOfPoints() == 0 and poly.GetNumberOfCells() == 0
+
+
+def test_node_and_vertex_sums_are_the_shared_point_sums():
+    """The sums isosurface takes from dsph.pointsums: at the nodes of a grid they are the point sums at
+    those nodes bit for bit, the nearest particle of a vertex is the brute-force one, and in 2-D the
+    vertex variant measures in the x-z plane (MeasureTool's variant in space)."""
+    rng = np.random.default_rng(13)
+    dp = 0.02
+    kc = KernelConstants.compute(1.2 * dp, 3)
+    pos = rng.uniform(0.0, 10 * dp, (600, 3))
+    vol = np.full(len(pos), np.float32(dp ** 3))
+    values = rng.uniform(-1.0, 1.0, (len(pos), 2)).astype(np.float32)
+    cells = build_cell_list(pos, 3, size=float(kc.kernel_size))
+    origin, d, shape = np.array([-0.01, 0.003, -0.02]), 0.7 * dp, np.array([17, 15, 19])
+    i = np.arange(int(np.prod(shape)))
+    t = i // shape[0]
+    nodes = np.column_stack([origin[0] + (i % shape[0]) * d, origin[1] + (t % shape[1]) * d,
+                             origin[2] + (t // shape[1]) * d])
+    ksum, sums, near = point_sums(nodes, cells, pos, vol, values, kc, nearest=True, plane=True)
+    assert np.array_equal(node_sums(origin, d, shape, cells, pos, vol, kc), ksum)
+    assert ksum.min() == 0 and ksum.max() > 0.5 and sums.shape == (len(nodes), 2)
+    d2 = ((nodes[:, None, :] - pos[None, :, :]) ** 2).sum(axis=2)
+    inside = d2.min(axis=1) <= kc.kernel_size2
+    clear = np.abs(d2.min(axis=1) / kc.kernel_size2 - 1) > 1e-5      # float32 and float64 agree
+    assert np.array_equal(near[clear], np.where(inside, d2.argmin(axis=1), -1)[clear])
+    # 2-D: a vertex dp off the plane y = 0 has the sums of the one on it; MeasureTool's sums do not.
+    flat = pos * [1, 0, 1]
+    kc2 = KernelConstants.compute(1.2 * dp, 2)
+    cells2 = build_cell_list(flat, 2, size=float(kc2.kernel_size))
+    on, off = np.array([[0.1, 0.0, 0.1]]), np.array([[0.1, dp, 0.1]])
+    args = (cells2, flat, vol, values, kc2)
+    assert point_sums(off, *args, nearest=True, plane=True)[0] == point_sums(on, *args, nearest=True,
+                                                                               plane=True)[0]
+    assert point_sums(off, *args)[0] < point_sums(on, *args)[0]
 
 
 def top_line_error(tmp_path: Path, distnode_dp: float) -> float:
