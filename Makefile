@@ -4,7 +4,7 @@ PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 
-.PHONY: test example bench clean
+.PHONY: test test-slow example bench clean
 
 # Reinstall when a package appears: the editable install maps the packages it saw.
 $(VENV)/.installed: pyproject.toml $(wildcard */__init__.py)
@@ -16,6 +16,11 @@ $(VENV)/.installed: pyproject.toml $(wildcard */__init__.py)
 test: $(VENV)/.installed
 	$(VENV)/bin/ruff check .
 	$(PY) -m pytest -q -m "not slow"
+
+# The long validation runs (the slow marker): DualSPHysics agreement at every PART, finer
+# resolutions, the 3-D strip, the stress suite.
+test-slow: $(VENV)/.installed
+	$(PY) -m pytest -q -m slow
 
 example: $(VENV)/.installed
 	PATH="$(CURDIR)/$(VENV)/bin:$$PATH" $(MAKE) -C examples main

@@ -13,6 +13,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
+from dsph.constants import TYPE_FLUID
 from dsph.eos import tait_pressure
 from dsph.toolargs import Option, parse_plus_minus
 
@@ -128,4 +129,4 @@ def particle_mass(ptype: np.ndarray, massbound: float, massfluid: float) -> np.n
     Floating particles carry the body's ``masspart``, which GenCase sets to MassBound unless
     the case asks otherwise (fixtures: 0.1 kg/m for the floating cylinder).
     """
-    return np.where(ptype == 3, np.float32(massfluid), np.float32(massbound)).astype(np.float32)
+    return np.where(ptype == TYPE_FLUID, np.float32(massfluid), np.float32(massbound)).astype(np.float32)

@@ -9,26 +9,39 @@ holding each part's physical time.
 """
 from __future__ import annotations
 
+import importlib
 import re
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
-import vtk
 from lxml import etree
-from vtk.util import numpy_support
 
 from dsph.atomic import atomic_path, write_bytes
 
-_VTK_ARRAYS = {"u1": vtk.vtkUnsignedCharArray, "u2": vtk.vtkUnsignedShortArray,
-               "u4": vtk.vtkUnsignedIntArray, "i2": vtk.vtkShortArray, "i4": vtk.vtkIntArray,
-               "f4": vtk.vtkFloatArray, "f8": vtk.vtkDoubleArray}
+
+class _OnFirstUse:
+    """A module imported when first used: the vtk package costs about half a second of start-up,
+    which a tool or solver run that writes no VTK file does not pay."""
+
+    def __init__(self, name: str):
+        self._name = name
+
+    def __getattr__(self, attr: str):
+        return getattr(importlib.import_module(self._name), attr)
+
+
+vtk = _OnFirstUse("vtk")
+numpy_support = _OnFirstUse("vtk.util.numpy_support")
+
+_VTK_ARRAYS = {"u1": "vtkUnsignedCharArray", "u2": "vtkUnsignedShortArray", "u4": "vtkUnsignedIntArray",
+               "i2": "vtkShortArray", "i4": "vtkIntArray", "f4": "vtkFloatArray", "f8": "vtkDoubleArray"}
 
 
 def vtk_array(name: str, data: np.ndarray) -> vtk.vtkDataArray:
     """A named vtk array holding a copy of ``data`` (1 or 3 components)."""
     data = np.ascontiguousarray(data)
-    arr = _VTK_ARRAYS[data.dtype.str[1:]]()
+    arr = getattr(vtk, _VTK_ARRAYS[data.dtype.str[1:]])()
     arr.SetName(name)
     arr.SetNumberOfComponents(1 if data.ndim == 1 else data.shape[1])
     arr.SetNumberOfTuples(len(data))

@@ -16,7 +16,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-TYPE_FLOATING = 2
+from dsph.constants import TYPE_FLOATING
+
 OUT_POS, OUT_RHO, OUT_MOV = 1, 2, 3
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from dsph.casexml import CaseXml
+from dsph.constants import TYPE_FLOATING, TYPE_FLUID, TYPE_MOVING
 from dsph.errors import DsphError
 from solver import integrators as integ
 from solver.config import RunConfig
@@ -26,7 +27,6 @@ from solver.shifting import compute_shift
 from solver.state import ParticleState
 from solver.timestep import TimeStep, max_norm, max_value
 
-TYPE_FLOATING = 2
 
 
 class SimulationAbort(DsphError):
@@ -110,7 +110,7 @@ class Simulation:
         blk = np.searchsorted(np.array([b.begin for b in case.blocks]), st.idp.astype(np.int64),
                               side="right") - 1
         st.mk[:] = mkbound[blk]
-        st.mass[:] = np.where(st.ptype == 3, cfg.massfluid, cfg.massbound)
+        st.mass[:] = np.where(st.ptype == TYPE_FLUID, cfg.massfluid, cfg.massbound)
         for b in case.blocks_of("floating"):
             st.mass[(st.idp >= b.begin) & (st.idp < b.begin + b.count)] = b.floating.masspart
         if not self.dim3:
@@ -366,7 +366,7 @@ class Simulation:
         st = self.state
         npb = self.npb
         for ms in self.motion.step(t, dt):
-            sel = np.nonzero((st.mk[:npb] == ms.mk) & (st.ptype[:npb] == 1))[0]
+            sel = np.nonzero((st.mk[:npb] == ms.mk) & (st.ptype[:npb] == TYPE_MOVING))[0]
             newpos, vel = move_particles(ms, st.pos[sel], dt, not self.dim3)
             disp = newpos - st.pos[sel]
             over = np.abs(disp.astype(np.float32)) > np.float32(self.cfg.movlimit)

@@ -143,7 +143,7 @@ def test_free_fall_is_the_discrete_rigid_body_update(free_fall):
 def test_gencase_accepts_a_body_without_any_fluid(tmp_path):
     """The free-fall box without the water block beside it: a valid case (speed of sound given)."""
     text = (CASES / "FreeFall2D_Def.xml").read_text()
-    water = re.compile(r'<setmkfluid mk="0" />\s*<drawbox>.*?</drawbox>', re.S)
+    water = re.compile(r'<setmkfluid mk="0" />\s*<drawpoint [^>]*/>', re.S)
     assert len(water.findall(text)) == 1
     dry = tmp_path / "Dry_Def.xml"
     dry.write_text(water.sub("", text))

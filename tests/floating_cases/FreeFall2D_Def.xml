@@ -3,9 +3,10 @@
   FreeFall2D: a 2-D floating box (0.1 x 0.06 m, density 500) released from rest with nothing
   to touch: it must fall as the discrete rigid-body update predicts (solver-numerics.md 4) and,
   to O(dt), as g t^2 / 2.
-    no walls; a block of water 0.5 m away (pydsph's gencase wants fluid) falls freely beside it:
-    uniform density rhop0 (rhopgradient 1) and no density diffusion keep its pressure exactly 0,
-    so it never deforms and never comes near the body
+    no walls; one water particle 0.5 m away (the solver wants fluid) falls freely beside it: with
+    no neighbour it gets no pressure, no density change (whatever the density diffusion: the case
+    runs the Fourtakas DDT of the other floating tests, so that they share one compiled pass) and
+    never comes near the body
     the simulation domain reaches 1 m below the particles (simulationdomain)
     speed of sound fixed at 100 m/s: 10 v_max stays below it up to v = 10 m/s, so every step
     after the first (h / cs0) has dt = CFL h / cs0
@@ -40,11 +41,7 @@
                     <setshapemode>actual | bound</setshapemode>
                     <setdrawmode mode="full" />
                     <setmkfluid mk="0" />
-                    <drawbox>
-                        <boxfill>solid</boxfill>
-                        <point x="0.6" y="-0.1" z="0.0" />
-                        <size x="0.1" y="0.2" z="0.06" />
-                    </drawbox>
+                    <drawpoint x="0.65" y="0" z="0.03" />
                     <setmkbound mk="50" />
                     <drawbox>
                         <boxfill>solid</boxfill>
@@ -64,7 +61,7 @@
             <parameter key="Kernel" value="2" />
             <parameter key="ViscoTreatment" value="1" />
             <parameter key="Visco" value="0.01" />
-            <parameter key="DensityDT" value="0" />
+            <parameter key="DensityDT" value="2" />
             <parameter key="RigidAlgorithm" value="1" />
             <parameter key="TimeMax" value="0.3" />
             <parameter key="TimeOut" value="0.05" />
