@@ -166,12 +166,15 @@ def check_taylor_green(tmp_path, tmax: float, dp: float | None = None) -> None:
         assert kin == pytest.approx(ke, rel=0.10)
 
 
+@pytest.mark.slow   # the laminar periodic pass compiles for about 40 s cold; the default suite checks
+#                    periodic sums against the tiled set (test_solver_periodic) and the laminar terms
 def test_poiseuille_startup_to_1s(tmp_path):
     """L/dp = 20 (about 3 s of solver time), all five reference profiles to 1 s: the late ones
     decide nu (measured max 0.035 u_max, at 1 s)."""
     check_poiseuille(tmp_path, 1.0)
 
 
+@pytest.mark.slow   # shares the Poiseuille run's compiled pass
 def test_taylor_green_decay_to_0p5s(tmp_path):
     """dp = 0.025 (40 x 40), to 0.5 s: through the lattice reorganisation near 0.3 s
     (measured max deviations: amplitude 2.0 %, max |v| 3.1 %, KE 3.6 %)."""
