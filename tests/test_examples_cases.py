@@ -2,7 +2,7 @@
 
 With the study variables set to the small fixture cases' values (common/setvars.py), each Def file
 must give exactly the particle counts, constants and floating mass that the real GenCase 5.4 wrote
-for shared/fixtures/gencase/<case>; at the study's own settings (coarse -dp) it must run and export
+for tests/data/fixtures/gencase/<case>; at the study's own settings (coarse -dp) it must run and export
 the variables post.py reads.
 """
 from __future__ import annotations

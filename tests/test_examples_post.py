@@ -3,7 +3,7 @@
 Synthetic runs are built from the reference data themselves (a force history that *is* Campbell &
 Weynberg, a wedge force that *is* von Karman, a fall that *is* the Greenhow & Lin experiment), so the
 coefficients must come back as the reference values; the readers are checked on the real
-DualSPHysics 5.4 CSVs in shared/fixtures.
+DualSPHysics 5.4 CSVs in tests/data/fixtures.
 """
 from __future__ import annotations
 

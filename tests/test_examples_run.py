@@ -1,7 +1,7 @@
 """The main example end to end: 01_cylinder_entry_2d/run.sh with the real tools at a tiny resolution.
 
 Checks the products (force gauge CSV at every step, VTK, ComputeForces CSV, C_S figure and summary)
-and one physical fact of the real DualSPHysics runs (shared/perf-reference.md): the force on the
+and one physical fact of the real DualSPHysics runs (benchmarks/perf-reference.md): the force on the
 cylinder starts when its bottom is one kernel reach 2h from the water.
 """
 from __future__ import annotations

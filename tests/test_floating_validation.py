@@ -191,7 +191,7 @@ def greenhow_errors(df: pd.DataFrame, ref: str) -> tuple[np.ndarray, np.ndarray]
 
 @pytest.fixture(scope="module")
 def greenhow_runs(tmp_path_factory) -> dict[str, pd.DataFrame]:
-    """shared/cases/CaseCylinderFall2D_Def.xml (the case of perf-reference.md), HB (relativeweight
+    """tests/data/cases/CaseCylinderFall2D_Def.xml (the case of perf-reference.md), HB (relativeweight
     0.5) and NB (1.0), at GREENHOW_DP up to t* = 1.5 past the contact: floatinginfo's CSV with
     ``-penetration -nondim:D`` (lowest body particle below the top fluid layer, t* from its
     crossing)."""
@@ -445,7 +445,7 @@ def body_report_numbers(run_out: str, mk: int) -> list[float]:
     (0.01, 11422, 137),
     (0.005, 42976, 421)])
 def test_study_cylinder_rasterised_as_the_real_gencase(tmp_path, dp, n_all, n_body):
-    """shared/cases/CaseCylinderFall2D_Def.xml: particles (body) of the real GenCase runs in
+    """tests/data/cases/CaseCylinderFall2D_Def.xml: particles (body) of the real GenCase runs in
     perf-reference.md (11 422 (137) at dp 0.01, 42 976 (421) at dp 0.005); the body mass
     follows the count (n dp^2 500 kg/m: 6.85 and 5.26 kg/m, not 4.75)."""
     case = build(DEF_CASES / "CaseCylinderFall2D_Def.xml", tmp_path, f"-dp:{dp}")

@@ -1,6 +1,6 @@
 """gencase reproduces the real GenCase 5.4 output of every fixture case.
 
-Checked against /shared/fixtures/gencase/<case>/ (Case.bi4, Case.xml written by GenCase v5.4.354.01):
+Checked against tests/data/fixtures/gencase/<case>/ (Case.bi4, Case.xml written by GenCase v5.4.354.01):
 particle blocks (kind, mk, count, begin), positions as sets (1e-9 m), initial densities (rtol 1e-6),
 Case.xml constants and floating data (rtol 1e-9 on the printed values), uservars and motion, and
 Case.bi4 byte-identical once the AppName value is set to GenCase's; VTK files: Case_All points and

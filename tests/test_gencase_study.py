@@ -1,6 +1,6 @@
 """gencase on the study's own free-fall Def against the real GenCase 5.4 counts (perf-reference.md).
 
-shared/cases/CaseCylinderFall2D_Def.xml: a floating disc (drawcylinder, axis along y) of radius
+tests/data/cases/CaseCylinderFall2D_Def.xml: a floating disc (drawcylinder, axis along y) of radius
 0.055 m centred on a lattice node. The real GenCase gave 11 422 particles (137 in the body,
 6.85 kg/m) at dp 0.01 and 42 976 (421, 5.26 kg/m) at dp 0.005. At dp 0.01 the radius is 5.5 dp:
 GenCase draws it as a whole 6 dp (rounded to the nearest dp, ties upwards) with the tube's

@@ -27,7 +27,6 @@ import pandas as pd
 from dsph.atomic import write_text
 
 REPO = Path(__file__).resolve().parents[2]
-SHARED = REPO.parent / "shared"
 BIN = Path(sys.executable).parent
 
 

@@ -51,7 +51,7 @@ from examples.common import analysis, setvars  # noqa: E402
 DEFAULT_WORKDIR = pipeline.REPO / "build" / "time_vs_error"
 
 EXAMPLES = pipeline.REPO / "examples"
-PERF_REFERENCE = pipeline.SHARED / "perf-reference.md"
+PERF_REFERENCE = pipeline.REPO / "benchmarks" / "perf-reference.md"   # a copy of the delivered one
 #: C_S of Campbell & Weynberg at contact (refdata/cylinder_cs_campbell_weynberg_1980.csv, vt/r = 0)
 CS_CW_CONTACT = 5.15
 
