@@ -37,6 +37,7 @@ from dsph.kernels import KERNEL_WENDLAND, KernelConstants
 from dsph.kernels import kernel_fac as _kernel_fac
 from dsph.momentum import laminar_coef, momentum_coefs
 from solver.density_diffusion import fourtakas, molteni, root_series
+from solver import inline_copy  # noqa: F401  (before the first compile: see its docstring)
 
 # Indices into the float32 constant array.
 C_H, C_FOURH2, C_ETA2, C_KA, C_KB, C_KC, C_KD, C_KE, C_KF = range(9)
