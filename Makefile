@@ -4,6 +4,13 @@ PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 
+# Byte-code for every Python process the targets start, kept with the environment (nothing in
+# the checkout): a test run starts a few hundred tool processes, and each would otherwise compile
+# numpy, numba, vtk and ours from source again where PYTHONDONTWRITEBYTECODE is set (137 s
+# against 191 s for a warm suite on 2 cores).
+export PYTHONDONTWRITEBYTECODE :=
+export PYTHONPYCACHEPREFIX := $(CURDIR)/$(VENV)/pycache
+
 .PHONY: test test-slow example bench clean
 
 # Reinstall when a package appears: the editable install maps the packages it saw.

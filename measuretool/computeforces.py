@@ -29,7 +29,6 @@ from pathlib import Path
 from typing import Iterator
 
 import numpy as np
-import pandas as pd
 
 from dsph import vtkio
 from dsph.atomic import write_text
@@ -324,6 +323,8 @@ def _lowest_points(cfg: Config) -> tuple[list[float], list[float], float | None]
 
 def run_gauge(cfg: Config) -> None:
     """``-gaugecsv``: Cs and vt/r added to a solver force-gauge CSV (spec gauges.md)."""
+    import pandas as pd   # here: a second of start-up that only -gaugecsv needs
+
     try:
         df = pd.read_csv(cfg.gaugecsv, sep=";")
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as e:
