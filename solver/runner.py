@@ -477,7 +477,7 @@ class Recorder:
         """The PART's row of RunPARTs.csv (counts since the last PART)."""
         sim, st, clock = self.sim, self.sim.state, self.clock
         dnout = {m: sim.nout[m] - clock.nout[m] for m in (1, 2, 3)}
-        mem = sum(a.nbytes for a in vars(st).values() if isinstance(a, np.ndarray)) / 2 ** 20
+        mem = sim.memory()[0] / 2 ** 20
         return dict(part=cp, time=sim.time, steps=sim.nstep - clock.last_step,
                     dtsmin=sim.dtstep.dtmodif - clock.dtmodif, partrun=now - clock.last_wall, npsave=st.np,
                     npsim=st.np, npout=nout_part, nct=nct, simrun=now - clock.sim_start, npb=sim.npb,
@@ -488,9 +488,12 @@ class Recorder:
     def _log_first_part(self, cp: int) -> None:
         """Run.out after the first PART: how many particles it stored, the PART table's head."""
         n = self.sim.state.np
+        nbytes, narrays = self.sim.memory()
         # DualSPHysics gives the share of the particles in the simulation that the PART stores: all
         # of them here (no <outputparts> filter), also after -partbegin from a PART with fewer.
-        self.log(f"Part_{cp:04d}  {n:>11,} (100.0%) particles successfully stored",
+        self.log(f"Initial allocated memory in CPU: {nbytes:,} ({nbytes / 2 ** 20:.2f} MiB)  ({narrays} "
+                 f"particle arrays, {nbytes / len(self.sim.state.idp):.1f} bytes per particle)",
+                 f"Part_{cp:04d}  {n:>11,} (100.0%) particles successfully stored",
                  "", f"[Initialising simulation ({self.stamp.code})  {runlog.date_str()}]",
                  *runlog.TABLE_HEAD)
 
@@ -891,6 +894,7 @@ def summary(opts: RunOptions, paths: RunPaths, stamp: RunStamp, rec: Recorder, t
 def _totals_lines(rec: Recorder, times: RunTimes) -> list[str]:
     """Run.out's closing figures: particles, exclusions, run times and rates, steps, PARTs, cells."""
     sim, case, t = rec.sim, rec.case, times
+    mem = sim.memory()[0]
     pss = rec.np_start * max(sim.nstep - rec.clock.first_step, 1) / max(t.simulation, 1e-9)
     return [f"Particles of simulation (initial): {case.np:,}",
             f"DTs adjusted to DtMin............: {sim.dtstep.dtmodif:,}",
@@ -907,7 +911,9 @@ def _totals_lines(rec: Recorder, times: RunTimes) -> list[str]:
             f"Steps of simulation..............: {sim.nstep:,}",
             f"PART files.......................: {len(rec.rows)}",
             f"Maximum number of particles......: {rec.np_start:,}",
-            f"Maximum number of cells..........: {rec.clock.maxcells:,}"]
+            f"Maximum number of cells..........: {rec.clock.maxcells:,}",
+            f"CPU Memory.......................: {mem:,} ({mem / 2 ** 20:.2f} MiB)",
+            f"CPU Memory per particle..........: {mem / len(sim.state.idp):.1f} bytes"]
 
 
 def _run_csv_values(opts: RunOptions, paths: RunPaths, stamp: RunStamp, rec: Recorder, times: RunTimes

@@ -25,7 +25,7 @@ from solver.interaction import (C_DDTGZ, C_RHO0, FT_FREE, FT_NONE, FT_SPH, MDBC_
 from solver.neighbours import CellDivision, cell_domain
 from solver.periodic import wrap_positions
 from solver.shifting import compute_shift
-from solver.state import ParticleState
+from solver.state import SYMPLECTIC_ARRAYS, ParticleState
 from solver.timestep import TimeStep, max_norm, max_value
 
 
@@ -223,8 +223,9 @@ class Simulation:
             integ.update_bound_density(0, 0.0, st.rho_m1, st.ar, np.float32(cfg.rho0), st.vel_new,
                                        st.rho_new)
 
-    def divide(self) -> int:
-        """Cell division: exclusions leave the arrays, everything is re-sorted by cell (§7)."""
+    def divide(self, dead: tuple = ()) -> int:
+        """Cell division: exclusions leave the arrays, everything is re-sorted by cell (§7); the
+        arrays named in ``dead`` are left unsorted (they are rewritten before they are read)."""
         st = self.state
         npt = st.np
         out = st.outcode[:npt]
@@ -236,7 +237,7 @@ class Simulation:
             raise SimulationAbort(f"a floating particle left the domain at t={self.time:g}",
                                   element="floating")
         nout = self.grid.divide(self.npb, npt, st.pos, st.outcode, st.cell, st.perm)
-        st.reorder(st.perm, npt)
+        st.reorder(st.perm, npt, dead)
         if nout:
             # outcode is not a sorted array: gather the motives of the excluded tail explicitly.
             st.outcode[npt - nout:npt] = st.outcode[st.perm[npt - nout:npt]]
@@ -292,7 +293,8 @@ class Simulation:
             measure(self.time + dt)
         if self.motion is not None:
             self.move_bodies(self.time + self.motion_time_offset, dt)
-        self.divide()
+        # the Symplectic state n is kept again at the start of the next step (_keep_pre)
+        self.divide(tuple(SYMPLECTIC_ARRAYS) if self.symplectic else ())
         self.time += dt
         self.nstep += 1
         self.dt_stats.append(dt)
@@ -565,6 +567,12 @@ class Simulation:
         return st.pos[k].copy()
 
     # -- views -------------------------------------------------------------------------------
+    def memory(self) -> tuple[int, int]:
+        """``(bytes, arrays)`` of the particle arrays, the packed pair data and the cell begin tables:
+        what 5.4 reports as allocated memory in CPU (its most memory-intensive objects)."""
+        arrays = self.state.arrays() + list(self.pairdata) + [self.grid.beginb, self.grid.beginf]
+        return sum(a.nbytes for a in arrays), len(arrays)
+
     def domain_box(self) -> tuple[np.ndarray, np.ndarray, int]:
         """Cell-domain corners and its number of cells (DomainMin/Max, "Cells")."""
         st = self.state

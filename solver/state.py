@@ -63,21 +63,31 @@ class ParticleState:
             setattr(self, name, np.zeros((n, *shape), dtype=dtype))
         self._scratch: dict = {}
 
-    def reorder(self, perm: np.ndarray, n: int) -> None:
-        """Gather the first ``n`` entries of every sorted array by ``perm[:n]``.
+    def reorder(self, perm: np.ndarray, n: int, skip: tuple = ()) -> None:
+        """Gather the first ``n`` entries of every sorted array (but those named in ``skip``: state
+        that is dead until it is next written) by ``perm[:n]``.
 
-        Only the span between the first and the last moved entry is gathered (particles keep
-        their order within a cell, so most steps move few of them)."""
+        Each array is gathered into a spare array of its kind, which then takes its place (one
+        pass over the particles, no copy back); the old array is the next spare.  Nothing is
+        gathered when no particle moves."""
         i0, i1 = moved_span(perm, n)
         if i0 >= i1:
             return
         for name in self.sorted_names:
+            if name in skip:
+                continue
             a = getattr(self, name)
-            rows = a.reshape(a.shape[0], -1)
-            tmp = self._scratch.get(rows.dtype.str + str(rows.shape[1]))
-            if tmp is None:
-                tmp = self._scratch[rows.dtype.str + str(rows.shape[1])] = np.empty_like(rows)
-            gather_rows(rows, perm, i0, i1, tmp)
+            key = (a.dtype.str, a.shape[1:])
+            spare = self._scratch.pop(key, None)
+            if spare is None:
+                spare = np.empty_like(a)
+            gather_rows(a.reshape(a.shape[0], -1), perm, n, spare.reshape(a.shape[0], -1))
+            setattr(self, name, spare)
+            self._scratch[key] = a
+
+    def arrays(self) -> list:
+        """Every particle array of the run, the spare arrays of :meth:`reorder` included."""
+        return [a for a in vars(self).values() if isinstance(a, np.ndarray)] + list(self._scratch.values())
 
     def view(self, name: str) -> np.ndarray:
         """The live part ``[0, np)`` of array ``name``."""
@@ -97,13 +107,20 @@ def moved_span(perm: np.ndarray, n: int) -> tuple:
 
 
 @njit(cache=True, parallel=True)
-def gather_rows(a: np.ndarray, perm: np.ndarray, i0: int, i1: int, tmp: np.ndarray) -> None:
-    """``a[i] = a[perm[i]]`` for ``i in [i0, i1)`` (rows of a 2-D view), through ``tmp``."""
+def gather_rows(a: np.ndarray, perm: np.ndarray, n: int, out: np.ndarray) -> None:
+    """``out[i] = a[perm[i]]`` for ``i < n`` (rows of 2-D views; one or three columns unrolled)."""
     k = a.shape[1]
-    for i in prange(i0, i1):
-        src = perm[i]
-        for j in range(k):
-            tmp[i, j] = a[src, j]
-    for i in prange(i0, i1):
-        for j in range(k):
-            a[i, j] = tmp[i, j]
+    if k == 1:
+        for i in prange(n):
+            out[i, 0] = a[perm[i], 0]
+    elif k == 3:
+        for i in prange(n):
+            j = perm[i]
+            out[i, 0] = a[j, 0]
+            out[i, 1] = a[j, 1]
+            out[i, 2] = a[j, 2]
+    else:
+        for i in prange(n):
+            j = perm[i]
+            for c in range(k):
+                out[i, c] = a[j, c]

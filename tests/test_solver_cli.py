@@ -1,4 +1,5 @@
 """The ``dualsphysics`` command line: outputs of a short run, option handling, refusals, aborts."""
+import re
 import subprocess
 import sys
 
@@ -29,6 +30,15 @@ def test_short_run_writes_every_output(dambreak, capsys):
                    "Cs0=", "DtIni=", "Compile/cache-load time", "Finished execution (code=0)."):
         assert needle in text, needle
     assert "Finished execution (code=0)." in capsys.readouterr().out   # Run.out is echoed
+    # memory as 5.4 reports it ("Initial allocated memory in CPU: 487,252 (0.46 MiB)  (6 particle
+    # arrays)", "CPU Memory....: 682,228 (0.65 MiB)"), with the bytes per allocated particle
+    m = re.search(r"Initial allocated memory in CPU: ([0-9,]+) \(([0-9.]+) MiB\)  \(\d+ particle arrays, "
+                  r"([0-9.]+) bytes per particle\)", text)
+    total = int(m.group(1).replace(",", ""))
+    assert float(m.group(2)) == pytest.approx(total / 2 ** 20, abs=0.005)
+    assert float(m.group(3)) == pytest.approx(total / 5351, abs=0.05)
+    assert re.search(r"CPU Memory\.+: [0-9,]+ \([0-9.]+ MiB\)\n", text)
+    assert re.search(r"CPU Memory per particle\.+: [0-9.]+ bytes\n", text)
     info = read_part_info(out / "data" / "PartInfo.ibi4")
     assert [p.cpart for p in info.parts] == list(range(len(info.parts)))
     assert info.parts[-1].step == 12
