@@ -12,8 +12,11 @@ and the boundary pass, two interactions per symplectic step).
 On a shared machine the wall-clock rates fall with the other load; the rate per CPU second
 (process CPU time of the run, all threads) is printed too.
 
-Usage: ``python benchmarks/run_all.py [--cases 2d20k,2d80k,2d300k,3d100k,2d80k-ddt2] [--threads 1,2]
-[--steps N] [--workdir DIR] [--profile]``.  The machine is shared: report the load printed at the
+``perf3d`` and ``perf2d`` are perf-reference.md's 3-D dam break and 2-D dam break on the study's
+settings, timed over the whole solver process at 2 threads, as DualSPHysics's figures for them.
+
+Usage: ``python benchmarks/run_all.py [--cases 2d20k,2d80k,2d300k,3d100k,2d80k-ddt2,perf3d,perf2d]
+[--threads 1,2] [--steps N] [--workdir DIR] [--profile]``.  The machine is shared: report the load printed at the
 start.  ``--profile`` runs each solver call under cProfile and prints where the time goes (each
 compiled kernel is one entry: the share of the force passes against sort, integration and output).
 """
@@ -25,6 +28,8 @@ import io
 import os
 import pstats
 import re
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -79,6 +84,12 @@ CASES = {"2d20k": (0.01, False, 940, ()), "2d80k": (0.005, False, 374, ()),
 
 #: DualSPHysics 5.4 CPU on the same cases, M particle-steps/s with 1 and 2 threads (perf-reference.md).
 REFERENCE = {"2d20k": (0.98, 1.79), "2d80k": (0.98, 1.78), "2d300k": (1.01, 2.01), "2d80k-ddt2": (0.75, None)}
+
+#: Whole-process cases (perf-reference.md, "3-D, and 2-D on the study's settings"): the Def file in
+#: tests/data/cases, the steps, and DualSPHysics 5.4's particle-steps/s over its whole solver
+#: process (start to exit, 2 threads).  Timed the same way: the console solver in a new process.
+WHOLE = {"perf3d": ("PerfDamBreak3D_Def.xml", 60, 0.26), "perf2d": ("PerfDamBreak2D_Def.xml", 200, 0.77)}
+CASE_DIR = Path(__file__).resolve().parents[1] / "tests" / "data" / "cases"
 
 
 def count_pairs(pos: np.ndarray, ptype: np.ndarray, h: float, dim3: bool) -> int:
@@ -145,6 +156,32 @@ def run_case(name: str, workdir: Path, threads: list[int], steps: int | None,
     return rows
 
 
+def run_whole(name: str, workdir: Path, steps: int | None) -> str:
+    """A :data:`WHOLE` case at 2 threads: wall time of ``python -m solver`` from start to exit
+    (start-up, cache load and output included), beside DualSPHysics's figure."""
+    deffile, nsteps, ref = WHOLE[name]
+    nsteps = steps or nsteps
+    d = workdir / name
+    d.mkdir(parents=True, exist_ok=True)
+    (d / deffile).write_bytes((CASE_DIR / deffile).read_bytes())
+    if not (d / "Case.bi4").is_file():
+        assert gencase_main([str(d / deffile.removesuffix(".xml")), str(d / "Case")]) == 0
+    out = d / "out_2"
+    t0 = time.perf_counter()
+    r = subprocess.run([sys.executable, "-m", "solver", str(d / "Case"), str(out), "-ompthreads:2",
+                        f"-nsteps:{nsteps}", "-sv:none", "-svres:0"], capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if r.returncode != 0:
+        raise SystemExit(f"solver failed on {name} (exit {r.returncode}): {r.stderr[-500:]}")
+    n = runout_numbers((out / "Run.out").read_text())
+    rate = n["np"] * n["steps"] / wall / 1e6
+    row = (f"{name:10s}  2 thr  {int(n['np']):8,d} particles  {int(n['steps']):5d} steps  whole process "
+           f"{wall:6.2f} s (compile {n['compile']:5.2f} s, simulation {n['sim']:6.2f} s)  {rate:6.3f} M "
+           f"particle-steps/s  = {rate / ref:4.2f} x DualSPHysics ({ref} M, whole process)")
+    print(row, flush=True)
+    return row
+
+
 def _profiled(fn, args) -> int:
     """Run ``fn(args)`` under cProfile; print the 15 entries of most own time (compile included:
     run twice to see a cached run)."""
@@ -181,7 +218,7 @@ def initial_state(d: Path):
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", default=",".join(CASES))
+    ap.add_argument("--cases", default=",".join([*CASES, *WHOLE]))
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--steps", type=int, default=None)
     ap.add_argument("--workdir", default=None)
@@ -192,7 +229,10 @@ def main() -> None:
     print(f"pydsph solver benchmark  {time.strftime('%Y-%m-%d %H:%M:%S')}  load average "
           f"{load[0]:.2f} {load[1]:.2f} {load[2]:.2f}  (cpu count {os.cpu_count()})  work dir {work}")
     for name in a.cases.split(","):
-        run_case(name, work, [int(t) for t in a.threads.split(",")], a.steps, a.profile)
+        if name in WHOLE:
+            run_whole(name, work, a.steps)
+        else:
+            run_case(name, work, [int(t) for t in a.threads.split(",")], a.steps, a.profile)
 
 
 if __name__ == "__main__":
