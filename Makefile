@@ -38,6 +38,7 @@ example: $(VENV)/.installed
 bench: $(VENV)/.installed
 	PATH="$(CURDIR)/$(VENV)/bin:$$PATH" $(PY) benchmarks/run_all.py
 	$(PY) benchmarks/bench_mdbc.py
+	$(PY) benchmarks/scaling.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -16,8 +16,8 @@ On a shared machine the wall-clock rates fall with the other load; the rate per 
 settings, timed over the whole solver process at 2 threads, as DualSPHysics's figures for them.
 
 Usage: ``python benchmarks/run_all.py [--cases 2d20k,2d80k,2d300k,3d100k,2d80k-ddt2,perf3d,perf2d]
-[--threads 1,2] [--steps N] [--workdir DIR] [--profile]``.  The machine is shared: report the load printed at the
-start.  ``--profile`` runs each solver call under cProfile and prints where the time goes (each
+[--threads 1,2] [--steps N] [--workdir DIR] [--profile]``.  The machine is shared: report the load
+printed at the start.  ``--profile`` runs each solver call under cProfile and prints where the time goes (each
 compiled kernel is one entry: the share of the force passes against sort, integration and output).
 """
 from __future__ import annotations
