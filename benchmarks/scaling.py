@@ -13,6 +13,8 @@ Usage: ``python benchmarks/scaling.py [--steps N] [--dims 2,3] [--workdir DIR]``
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import os
 import tempfile
 import time
@@ -35,12 +37,14 @@ def measure(dim: int, dp: float, workdir: Path, steps: int) -> dict[int, tuple[i
     d.mkdir(parents=True, exist_ok=True)
     (d / "Bench_Def.xml").write_text(dambreak_def(dp, dim == 3))
     if not (d / "Case.bi4").is_file():
-        assert gencase_main([str(d / "Bench_Def"), str(d / "Case")]) == 0
+        with contextlib.redirect_stdout(io.StringIO()):
+            assert gencase_main([str(d / "Bench_Def"), str(d / "Case")]) == 0
     found = {}
     for nt in THREADS:
         out = d / f"out_{nt}"
-        rc = solver_main([str(d / "Case"), str(out), f"-ompthreads:{nt}", f"-nsteps:{steps}", "-sv:none",
-                          "-svres:0"])
+        with contextlib.redirect_stdout(io.StringIO()):   # the table only; Run.out has the rest
+            rc = solver_main([str(d / "Case"), str(out), f"-ompthreads:{nt}", f"-nsteps:{steps}",
+                              "-sv:none", "-svres:0"])
         if rc != 0:
             raise SystemExit(f"solver failed on {d.name} (exit {rc})")
         n = runout_numbers((out / "Run.out").read_text())
