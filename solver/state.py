@@ -81,7 +81,7 @@ class ParticleState:
             spare = self._scratch.pop(key, None)
             if spare is None:
                 spare = np.empty_like(a)
-            gather_rows(a.reshape(a.shape[0], -1), perm, n, spare.reshape(a.shape[0], -1))
+            gather_rows(_rows(a), perm, n, _rows(spare))
             setattr(self, name, spare)
             self._scratch[key] = a
 
@@ -104,6 +104,13 @@ def moved_span(perm: np.ndarray, n: int) -> tuple:
     while i1 > i0 and perm[i1 - 1] == i1 - 1:
         i1 -= 1
     return i0, i1
+
+
+def _rows(a: np.ndarray) -> np.ndarray:
+    """``a`` as a 2-D array of rows, each row as 4-byte words where it is a whole number of them: the
+    gather then compiles for three item types (uint32, uint16, uint8) instead of one per dtype."""
+    rows = a.reshape(a.shape[0], -1)
+    return rows.view(np.uint32) if rows.dtype.itemsize * rows.shape[1] % 4 == 0 else rows
 
 
 @njit(cache=True, parallel=True)
