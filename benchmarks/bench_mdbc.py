@@ -19,17 +19,14 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import os
 import sys
-import tempfile
-import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from run_all import count_pairs, initial_state, runout_numbers  # noqa: E402
+from run_all import count_pairs, initial_state, runout_numbers, start  # noqa: E402
 from solver.cli import main as solver_main  # noqa: E402
 
 FIXTURES = REPO / "tests" / "data" / "fixtures"
@@ -48,10 +45,7 @@ def main() -> None:
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--workdir", default=None)
     a = ap.parse_args()
-    work = Path(a.workdir) if a.workdir else Path(tempfile.mkdtemp(prefix="pydsph_bench_mdbc_"))
-    load = os.getloadavg()
-    print(f"pydsph mDBC benchmark  {time.strftime('%Y-%m-%d %H:%M:%S')}  load average "
-          f"{load[0]:.2f} {load[1]:.2f} {load[2]:.2f}  (cpu count {os.cpu_count()})  work dir {work}")
+    work = start("pydsph mDBC benchmark", a.workdir, "pydsph_bench_mdbc_")
     ref = {name: runout_numbers((r / "Run.out").read_text())["sim"] for name, (_, _, r) in RUNS.items()}
     for nt in [int(t) for t in a.threads.split(",")]:
         ours = {}

@@ -216,6 +216,16 @@ def initial_state(d: Path):
     return p.pos, p.ptype.astype(np.int64), float(case.constants.h)
 
 
+def start(title: str, workdir: str | None, prefix: str, extra: str = "") -> Path:
+    """The work folder (``workdir`` or a new temporary one), after printing the benchmark's header:
+    its title, the date, the load average (the machine is shared) and the folder."""
+    work = Path(workdir) if workdir else Path(tempfile.mkdtemp(prefix=prefix))
+    load = os.getloadavg()
+    print(f"{title}  {time.strftime('%Y-%m-%d %H:%M:%S')}  load average {load[0]:.2f} {load[1]:.2f} "
+          f"{load[2]:.2f}  (cpu count {os.cpu_count()})  {extra}work dir {work}", flush=True)
+    return work
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", default=",".join([*CASES, *WHOLE]))
@@ -224,10 +234,7 @@ def main() -> None:
     ap.add_argument("--workdir", default=None)
     ap.add_argument("--profile", action="store_true", help="print a cProfile summary of each run")
     a = ap.parse_args()
-    work = Path(a.workdir) if a.workdir else Path(tempfile.mkdtemp(prefix="pydsph_bench_"))
-    load = os.getloadavg()
-    print(f"pydsph solver benchmark  {time.strftime('%Y-%m-%d %H:%M:%S')}  load average "
-          f"{load[0]:.2f} {load[1]:.2f} {load[2]:.2f}  (cpu count {os.cpu_count()})  work dir {work}")
+    work = start("pydsph solver benchmark", a.workdir, "pydsph_bench_")
     for name in a.cases.split(","):
         if name in WHOLE:
             run_whole(name, work, a.steps)

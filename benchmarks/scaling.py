@@ -15,14 +15,11 @@ from __future__ import annotations
 import argparse
 import contextlib
 import io
-import os
-import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
 
-from run_all import dambreak_def, runout_numbers
+from run_all import dambreak_def, runout_numbers, start
 from gencase.cli import main as gencase_main
 from solver.cli import main as solver_main
 
@@ -63,10 +60,7 @@ def main() -> None:
     ap.add_argument("--dims", default="2,3")
     ap.add_argument("--workdir", default=None)
     a = ap.parse_args()
-    work = Path(a.workdir) if a.workdir else Path(tempfile.mkdtemp(prefix="pydsph_scaling_"))
-    load = os.getloadavg()
-    print(f"pydsph solver scaling  {time.strftime('%Y-%m-%d %H:%M:%S')}  load average {load[0]:.2f} "
-          f"{load[1]:.2f} {load[2]:.2f}  (cpu count {os.cpu_count()})  {a.steps} steps  work dir {work}")
+    work = start("pydsph solver scaling", a.workdir, "pydsph_scaling_", f"{a.steps} steps  ")
     print("| dim | particles | ns per particle-step, 1 thread | 2 threads | 2-thread speed-up |")
     print("|---|---|---|---|---|")
     for dim in (int(x) for x in a.dims.split(",")):
