@@ -194,7 +194,7 @@ class DampingZone:
     still: np.ndarray | None = None
 
     def apply(self, dt: float, pos, vel, ptype, outcode, pini: int, pend: int, check_code: bool,
-              rho=None) -> None:
+              rho) -> None:
         """Reduce the velocities of particles ``pini..pend`` for a step of ``dt`` (and relax their
         densities ``rho`` in an absorbing layer)."""
         g = self.geo
@@ -203,7 +203,7 @@ class DampingZone:
             relax = self.still is not None
             damp_plane(*args, g["plane"], g["dist"], self.overlimit, self.factor, self.redumax,
                        g["use_domain"], g["zmin"], g["zmax"], g["sides"],
-                       rho if relax else _NO_RHO, relax, self.still if relax else _NO_STILL)
+                       rho, relax, self.still if relax else _NO_STILL)
         elif self.kind == "Box":
             damp_box(*args, g["lmin1"], g["lmin2"], g["lmax1"], g["lmax2"], g["lover1"], g["lover2"],
                      g["size1"], g["size2"], self.factor, self.redumax)
@@ -254,7 +254,6 @@ class _Reader:
                                 f"{self.el.tag}/{c.tag}")
 
 
-_NO_RHO = np.zeros(0, np.float32)
 _NO_STILL = np.zeros(4)
 
 

@@ -34,7 +34,10 @@ def apply(zone, pos, ptype=None, check=False):
     n = len(pos)
     vel = np.tile(np.array([1.0, -2.0, 3.0], np.float32), (n, 1))
     ptype = np.full(n, 3, np.uint8) if ptype is None else np.asarray(ptype, np.uint8)
-    zone.apply(DT, pos, vel, ptype, np.zeros(n, np.uint8), 0, n, check)
+    rho = np.full(n, 1000.0, np.float32)
+    zone.apply(DT, pos, vel, ptype, np.zeros(n, np.uint8), 0, n, check, rho)
+    if zone.still is None:
+        assert (rho == 1000.0).all()   # a velocity-only zone leaves the density alone
     return vel
 
 
