@@ -125,15 +125,22 @@ def _count(pos, ptype, c, nc, order, begin, h, dim3):
     return total
 
 
+def generated(d: Path, definition: str, name: str = "Bench_Def") -> Path:
+    """The case ``d/Case`` of the GenCase ``definition`` (XML text, written to ``d/<name>.xml``),
+    generated once: a work folder reused keeps its Case.bi4."""
+    d.mkdir(parents=True, exist_ok=True)
+    (d / f"{name}.xml").write_text(definition)
+    if not (d / "Case.bi4").is_file():
+        assert gencase_main([str(d / name), str(d / "Case")]) == 0
+    return d / "Case"
+
+
 def run_case(name: str, workdir: Path, threads: list[int], steps: int | None,
              profile: bool = False) -> list[str]:
     dp, dim3, nsteps, extra = CASES[name]
     nsteps = steps or nsteps
     d = workdir / name
-    d.mkdir(parents=True, exist_ok=True)
-    (d / "Bench_Def.xml").write_text(dambreak_def(dp, dim3))
-    if not (d / "Case.bi4").is_file():
-        assert gencase_main([str(d / "Bench_Def"), str(d / "Case")]) == 0
+    generated(d, dambreak_def(dp, dim3))
     rows = []
     for nt in threads:
         out = d / f"out_{nt}"
@@ -162,10 +169,7 @@ def run_whole(name: str, workdir: Path, steps: int | None) -> str:
     deffile, nsteps, ref = WHOLE[name]
     nsteps = steps or nsteps
     d = workdir / name
-    d.mkdir(parents=True, exist_ok=True)
-    (d / deffile).write_bytes((CASE_DIR / deffile).read_bytes())
-    if not (d / "Case.bi4").is_file():
-        assert gencase_main([str(d / deffile.removesuffix(".xml")), str(d / "Case")]) == 0
+    generated(d, (CASE_DIR / deffile).read_text(), deffile.removesuffix(".xml"))
     out = d / "out_2"
     t0 = time.perf_counter()
     r = subprocess.run([sys.executable, "-m", "solver", str(d / "Case"), str(out), "-ompthreads:2",

@@ -19,8 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from run_all import dambreak_def, runout_numbers, start
-from gencase.cli import main as gencase_main
+from run_all import dambreak_def, generated, runout_numbers, start
 from solver.cli import main as solver_main
 
 #: dimension -> dp of about 20 k, 80-100 k, 300 k and 1 M particles
@@ -31,11 +30,8 @@ THREADS = (1, 2)
 def measure(dim: int, dp: float, workdir: Path, steps: int) -> dict[int, tuple[int, float]]:
     """Thread count -> (particles, Simulation Runtime per step) of the dam break at ``dp``."""
     d = workdir / f"{dim}d_{dp:g}"
-    d.mkdir(parents=True, exist_ok=True)
-    (d / "Bench_Def.xml").write_text(dambreak_def(dp, dim == 3))
-    if not (d / "Case.bi4").is_file():
-        with contextlib.redirect_stdout(io.StringIO()):
-            assert gencase_main([str(d / "Bench_Def"), str(d / "Case")]) == 0
+    with contextlib.redirect_stdout(io.StringIO()):
+        generated(d, dambreak_def(dp, dim == 3))
     found = {}
     for nt in THREADS:
         out = d / f"out_{nt}"
